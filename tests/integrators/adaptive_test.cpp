@@ -4,6 +4,7 @@
 #include <nldyn/models/cart_pole.hpp>
 #include <nldyn/models/pendulum.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -204,8 +205,11 @@ TEST_CASE("Adaptive: statistics are exact counts", "[integrators][adaptive]") {
     const auto r =
         nldyn::integrate(HeunEuler{}, counted, pendulum.initial(), 0.0, 5.0, tolerance(1e-4));
     CHECK(r.statistics.rhs_evaluations == calls);
+    // One stage per attempt (k0 is reused), F at each accepted point, plus the initial
+    // F and the initial-step estimate.
     CHECK(r.statistics.rhs_evaluations ==
-          2 * r.statistics.rejected_steps + 2 * r.statistics.accepted_steps + 2);
+          (r.statistics.accepted_steps + r.statistics.rejected_steps) +
+              r.statistics.accepted_steps + 2);
   }
 }
 
@@ -217,6 +221,49 @@ TEST_CASE("Adaptive: the PI controller rejects no steps on the pendulum at tight
                                   100.0, tolerance(1e-10));
   REQUIRE(r.ok());
   CHECK(r.statistics.rejected_steps <= 2);  // the first steps may overshoot the initial guess
+}
+
+TEST_CASE("Adaptive: the controller holds h while the change would be small",
+          "[integrators][adaptive]") {
+  const nldyn::test::FrictionlessPendulum pendulum{2.5};
+  // Ratios of consecutive accepted steps, from the recorded times (the last step, clamped
+  // onto t1, is left out). Rounding of t_(i+1) - t_i is ~1e-16 t / h.
+  auto step_ratios = [&](const nldyn::IntegrateOptions<double>& options) {
+    const auto r = nldyn::integrate(nldyn::DormandPrince54{}, pendulum, pendulum.initial(), 0.0,
+                                    50.0, options);
+    REQUIRE(r.ok());
+    const auto& t = r.trajectory.times;
+    std::vector<double> ratios;
+    for (std::size_t i = 1; i + 2 < t.size(); ++i) {
+      ratios.push_back((t[i + 1] - t[i]) / (t[i] - t[i - 1]));
+    }
+    return ratios;
+  };
+  auto held = [](double ratio) { return std::abs(ratio - 1.0) < 1e-9; };
+
+  auto options = tolerance(1e-9);
+  options.record_steps = true;
+  const auto ratios = step_ratios(options);
+  REQUIRE(ratios.size() > 500);
+  std::size_t held_steps = 0;
+  for (const double ratio : ratios) {
+    if (held(ratio)) {
+      ++held_steps;
+    } else {
+      // A change the controller makes is at least 5% down or 10% up.
+      INFO("ratio " << ratio);
+      CHECK((ratio < 0.95 + 1e-9 || ratio > 1.1 - 1e-9));
+    }
+  }
+  // The smooth pendulum asks for small changes most of the time.
+  CHECK(held_steps > ratios.size() / 2);
+
+  // Holding off: Hairer's PI controller changes h at every step.
+  options.control.hold_low = 1.0;
+  options.control.hold_high = 1.0;
+  const auto pi_ratios = step_ratios(options);
+  const auto pi_held = std::count_if(pi_ratios.begin(), pi_ratios.end(), held);
+  CHECK(pi_held <= 2);
 }
 
 TEST_CASE("Adaptive: failures report status, time and last good state", "[integrators][adaptive]") {
@@ -291,6 +338,15 @@ TEST_CASE("Adaptive: misuse throws std::invalid_argument naming the value",
   options = tolerance(1e-6);
   options.control.safety = 1.5;
   CHECK_THROWS_WITH(run(options), nldyn::test::ContainsText("safety"));
+  options = tolerance(1e-6);
+  options.control.hold_low = 1.05;
+  CHECK_THROWS_WITH(run(options), nldyn::test::ContainsText("hold_low") &&
+                                      nldyn::test::ContainsText("1.05") &&
+                                      nldyn::test::ContainsText("[min_factor, 1]"));
+  options = tolerance(1e-6);
+  options.control.hold_high = 20;
+  CHECK_THROWS_WITH(run(options), nldyn::test::ContainsText("hold_high") &&
+                                      nldyn::test::ContainsText("[1, max_factor]"));
 }
 
 TEST_CASE("Adaptive: per-component tolerances weight the error norm", "[integrators][adaptive]") {

@@ -132,14 +132,23 @@ EIGEN_ALWAYS_INLINE void combine_stages(State& out, const typename NonDeduced<St
       out(n) = value;
     });
   } else if constexpr (combine_per_component<State>) {
+    // base + sum_j (h a_j) k_j accumulated in stage order, so that the newest stage enters
+    // last: everything else is summed while F of that stage is still being evaluated, and
+    // one multiply and one add separate it from the next stage's argument (summing the
+    // a_j k_j first and scaling by h afterwards put two more operations on that critical
+    // path, about 7 cycles per stage; BENCHMARKS.md). The products h a_j are shared by
+    // the components.
     static_for<0, State::SizeAtCompileTime>([&](auto component) {
       constexpr Eigen::Index n = decltype(component)::value;
-      Scalar sum = static_cast<Real>(Row::weight(first)) * k[first](n);
+      const Scalar h_first = h * static_cast<Real>(Row::weight(first));
+      Scalar value = base != nullptr ? Scalar((*base)(n) + h_first * k[first](n))
+                                     : Scalar(h_first * k[first](n));
       static_for<first + 1, Row::count>([&](auto stage) {
         constexpr int j = decltype(stage)::value;
-        if constexpr (Row::weight(j) != 0) sum += static_cast<Real>(Row::weight(j)) * k[j](n);
+        if constexpr (Row::weight(j) != 0) {
+          value += Scalar(h * static_cast<Real>(Row::weight(j))) * k[j](n);
+        }
       });
-      Scalar value = base != nullptr ? Scalar((*base)(n) + h * sum) : Scalar(h * sum);
       keep_scalar(value);
       out(n) = value;
     });

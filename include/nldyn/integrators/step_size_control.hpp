@@ -80,7 +80,8 @@ class ErrorTolerances {
 ///     h_new = h * clamp(safety * err^(-alpha) * err_old^(beta), min_factor, max_factor)
 /// with alpha = 1/k - 0.75 beta, k the order of the error estimate plus one. beta = 0 gives
 /// the classic I controller; Hairer uses beta = 0.04 for DOPRI5 and 0 for DOP853. After a
-/// rejection the step only shrinks (h_new <= h), and err_old is kept at least 1e-4.
+/// rejection the step only shrinks (h_new <= h), and err_old is kept at least 1e-4. A factor
+/// within [hold_low, hold_high] keeps h unchanged (StepSizeControl).
 template <class Scalar>
 class PIController {
  public:
@@ -113,6 +114,9 @@ class PIController {
     factor = min(control_.max_factor, max(control_.min_factor, factor));
     if (rejected_) factor = min(factor, Scalar(1));
     rejected_ = false;
+    // Holding h turns the next step's data dependence on this factor into a branch, which
+    // the processor predicts and runs ahead of (integrate_options.hpp, hold_low).
+    if (factor >= control_.hold_low && factor <= control_.hold_high) return h;
     return h * factor;
   }
 
@@ -139,6 +143,12 @@ class PIController {
                     control.max_factor, "finite and > 1");
     detail::require(is_finite(control.beta) && control.beta < Scalar(0.2), prefix("beta"),
                     control.beta, "finite and < 0.2 (negative: method default)");
+    detail::require(is_finite(control.hold_low) && control.hold_low >= control.min_factor &&
+                        control.hold_low <= 1,
+                    prefix("hold_low"), control.hold_low, "in [min_factor, 1]");
+    detail::require(is_finite(control.hold_high) && control.hold_high >= 1 &&
+                        control.hold_high <= control.max_factor,
+                    prefix("hold_high"), control.hold_high, "in [1, max_factor]");
   }
 
  private:

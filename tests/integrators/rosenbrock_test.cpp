@@ -340,6 +340,63 @@ TEST_CASE("Rodas4: the stiff mass-spring against Dormand-Prince 5(4)",
   CHECK(rodas.statistics.accepted_steps < dopri.statistics.accepted_steps);
 }
 
+TEST_CASE("Rodas4: the stiff mass-spring under a held load, >= 50x fewer steps than DP5",
+          "[integrators][rosenbrock][stiff]") {
+  // The parameters (k = 1e4, c = 1e2, hardening a = 10) with a constant force of
+  // 500 N applied at rest: the response rings down with time constant 2m/c = 0.02 s and then
+  // holds the static deflection. Over [0, 10] that is barely stiff (the test above: the
+  // transient costs any accurate method ~250 steps); held for 1000 s, 5e4 time constants,
+  // Dormand-Prince stays at its stability limit h ~ 3.3 / |lambda| = 0.033 s throughout while
+  // Rodas4, L-stable, lengthens its steps once the transient has decayed.
+  const double force = 500.0;
+  const auto system =
+      nldyn::with_input(nldyn::test::stiff_mass_spring_model(), Eigen::Matrix<double, 1, 1>(force));
+  const Eigen::Vector2d x0(0.0, 0.0);
+  nldyn::IntegrateOptions<double> options;
+  options.rtol = 1e-6;
+  options.atol = 1e-9;
+  options.t_eval = {0.01, 0.03, 0.06, 0.1, 0.2, 1000.0};
+  nldyn::IntegrateOptions<double> tight = options;
+  tight.rtol = 1e-13;
+  tight.atol = 1e-16;
+  const double t1 = 1000.0;
+  const auto rodas = nldyn::integrate(nldyn::Rodas4{}, system, x0, 0.0, t1, options);
+  const auto dopri = nldyn::integrate(nldyn::DormandPrince54{}, system, x0, 0.0, t1, options);
+  nldyn::IntegrateOptions<double> reference_options = tight;
+  reference_options.t_eval.pop_back();
+  const auto reference =
+      nldyn::integrate(nldyn::DormandPrince853{}, system, x0, 0.0, 0.2, reference_options);
+  REQUIRE(rodas.ok());
+  REQUIRE(dopri.ok());
+  REQUIRE(reference.ok());
+
+  INFO("Rodas4 steps " << rodas.statistics.accepted_steps << ", DP5 steps "
+                       << dopri.statistics.accepted_steps);
+  CHECK(rodas.statistics.accepted_steps * 50 <= dopri.statistics.accepted_steps);
+  // DP5's count is its stability limit, not accuracy: T |lambda| / 3.3 with |lambda| ~ 100.
+  CHECK(dopri.statistics.accepted_steps > 25'000);
+
+  // The transient against DOP853 at rtol 1e-13: deflections of ~0.05 m and speeds of
+  // ~3 m/s, rtol 1e-6 per step over the ~200 steps of the ring-down.
+  for (std::size_t i = 0; i + 1 < options.t_eval.size(); ++i) {
+    INFO("t = " << options.t_eval[i]);
+    const Eigen::Vector2d& exact = reference.trajectory.states[i];
+    CHECK((rodas.trajectory.states[i] - exact).cwiseAbs().maxCoeff() <
+          1e-5 * exact.cwiseAbs().maxCoeff());
+  }
+  // The held state against the closed form: k y + k a^2 y^3 = F, the real root of the
+  // depressed cubic y^3 + p y + q = 0 with p = 1/a^2 = 1e-2 and q = -F/(k a^2), by Cardano.
+  const double p = 1e-2;
+  const double q = -force / 1e6;
+  const double root = std::sqrt(q * q / 4 + p * p * p / 27);
+  const double y_static = std::cbrt(-q / 2 + root) + std::cbrt(-q / 2 - root);
+  REQUIRE(y_static > 0.0);
+  CHECK(std::abs(rodas.x(0) - y_static) < 1e-6 * y_static);
+  CHECK(std::abs(rodas.x(1)) < 1e-9);
+  CHECK(std::abs(rodas.trajectory.states.back()(0) - y_static) < 1e-6 * y_static);
+  CHECK(std::abs(dopri.x(0) - y_static) < 1e-6 * y_static);
+}
+
 TEST_CASE("Rodas4: the overdamped stiff mass-spring with >= 50x fewer steps",
           "[integrators][rosenbrock][stiff]") {
   // c = 1e4 N s/m separates the time scales: a slow mode -k/c = -1/s and a fast one

@@ -165,3 +165,41 @@ TEST_CASE("Stick-slip: a sinusoidal force drives a stick-slip cycle",
     if (result.modes[i] == Mode::stuck) CHECK(result.trajectory.states[i](1) == 0.0);
   }
 }
+
+TEST_CASE("Stick-slip: no breakaway is missed, whichever side of the zero the event lands",
+          "[integrators][switched][stick_slip]") {
+  // The stuck guard's zero is located to rounding, so the margin there is +-1 ulp-ish and
+  // mode_at alone may answer "stuck" again; the guard, then starting at zero and falling,
+  // would never fire, and the mass would stay stuck for a whole forcing period. Many
+  // tolerances and amplitudes put the located zero on both sides.
+  const auto model = coulomb_model(0.3, 0.2, 0.1);
+  const double static_limit = 0.3 * kG;
+  int runs = 0;
+  for (const double amplitude : {3.5, 4.0, 5.0}) {
+    for (const double tolerance : {1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12}) {
+      nldyn::IntegrateOptions<double> options;
+      options.rtol = tolerance;
+      options.atol = tolerance;
+      options.record_steps = true;
+      const nldyn::CosineSignal<> force{amplitude, 0.5};
+      const auto result = nldyn::integrate_switched(nldyn::DormandPrince54{},
+                                                    nldyn::with_signal(model, force),
+                                                    State(0.0, 0.0), 0.0, 100.0, options);
+      REQUIRE(result.ok());
+      ++runs;
+      INFO("amplitude " << amplitude << ", tolerance " << tolerance);
+      for (const auto& change : result.switches) {
+        // A stuck phase ends only by breaking away.
+        if (change.from == Mode::stuck) CHECK(change.to != Mode::stuck);
+      }
+      for (std::size_t i = 0; i < result.trajectory.size(); ++i) {
+        if (result.modes[i] != Mode::stuck) continue;
+        const double t = result.trajectory.times[i];
+        const double net = force(t) - result.trajectory.states[i](0);
+        INFO("stuck at t = " << t);
+        CHECK(std::abs(net) <= static_limit + 1e-9);
+      }
+    }
+  }
+  CHECK(runs == 21);
+}

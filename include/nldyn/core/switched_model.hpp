@@ -15,7 +15,10 @@
 ///     a switching surface (e.g. stick, or break away and in which direction);
 ///   - `Scalar mode_guard(x, u, mode)`: > 0 while `mode` remains valid; the mode ends where it
 ///     crosses zero from above. A hybrid integrator advances `f(x, u, mode)`, locates the
-///     zero of the guard as a terminal event, and continues in `mode_at` of the event state;
+///     zero of the guard as a terminal event, and continues in `mode_at` of the event state,
+///     except where a stuck mode's guard reached zero: there it continues in
+///   - `Mode breakaway_mode(x, u)`: the slipping mode a stuck state breaks away into (at the
+///     located zero the breakaway test itself is undecided by rounding);
 ///   - `Scalar switching_function(x)`: a function whose zero set is where f is discontinuous.
 /// The plain `f(x, u)` equals `f(x, u, mode_at(x, u))` except possibly on a switching
 /// surface, where the model documents what it returns.
@@ -49,7 +52,10 @@ struct HasModes<
                                                            std::declval<const typename M::Input&>(),
                                                            std::declval<typename M::Mode>())),
               decltype(std::declval<const M&>().switching_function(
-                  std::declval<const typename M::State&>()))>>
+                  std::declval<const typename M::State&>())),
+              decltype(std::declval<const M&>().breakaway_mode(
+                  std::declval<const typename M::State&>(),
+                  std::declval<const typename M::Input&>()))>>
     : std::is_same<decltype(std::declval<const M&>().mode_at(
                        std::declval<const typename M::State&>(),
                        std::declval<const typename M::Input&>())),

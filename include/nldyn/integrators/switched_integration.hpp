@@ -7,20 +7,21 @@
 /// are located as events on the dense output.
 ///
 ///     using Model = nldyn::MassSpring<nldyn::LinearSpring<>,
-///     nldyn::StaticCoulombViscousFriction<>>; auto result =
-///     nldyn::integrate_switched(nldyn::DormandPrince54{},
-///                                             nldyn::with_signal(model, nldyn::CosineSignal<>{2.0,
-///                                             0.5}), x0, 0.0, 50.0, options);
-///     // result.modes[i] is the mode of result.trajectory sample i; result.switches lists every
-///     // switch (time, state, from, to).
+///                                     nldyn::StaticCoulombViscousFriction<>>;
+///     const auto forced = nldyn::with_signal(model, nldyn::CosineSignal<>{2.0, 0.5});
+///     auto result = nldyn::integrate_switched(nldyn::DormandPrince54{}, forced, x0, 0.0,
+///                                             50.0, options);
+///     // result.modes[i] is the mode of result.trajectory sample i; result.switches lists
+///     // every switch (time, state, from, to).
 ///
 /// The algorithm, for a model satisfying core/switched_model.hpp: start in
 /// `mode_at(x0, u)`; integrate f(x, u(t, x), mode) with the guard `mode_guard(x, u, mode)`
 /// as a terminal falling event; at its zero, a slip that ended has x2 set to exactly 0 (the
-/// velocity's zero, located to a few ulps of t), and the integration continues in
-/// `mode_at(x, u)`: stuck when the static friction holds the net force, else slipping in its
-/// direction. While stuck f is identically zero, so the state stays exactly still and an
-/// adaptive method needs only a handful of growing steps, however long the mass sticks.
+/// velocity's zero, located to a few ulps of t) and continues in `mode_at(x, u)`: stuck when
+/// the static friction holds the net force, else slipping back; a stuck phase that ended
+/// continues in `breakaway_mode(x, u)`, slipping in the direction of the net force. While
+/// stuck f is identically zero, so the state stays exactly still and an adaptive method
+/// needs only a handful of growing steps, however long the mass sticks.
 
 #include <cmath>
 #include <cstdint>
@@ -144,10 +145,15 @@ SwitchedIntegrationResult<Model> integrate_switched(
       return result;
     }
 
-    // The guard reached zero: a slip ended (velocity zero) or a stuck mass broke away.
+    // The guard reached zero: a slip ended (velocity zero; the model decides whether the mass
+    // sticks or slips back) or a stuck mass broke away. The breakaway is decided by the event
+    // itself: at the located zero the margin is zero to rounding, and mode_at could answer
+    // stuck again, after which the guard, starting at zero and falling, would not fire.
     State x = part.x;
     if (mode != Mode::stuck) x(1) = Scalar(0);
-    const Mode next = model.mode_at(x, system.input(result.t, x));
+    const auto u_switch = system.input(result.t, x);
+    const Mode next =
+        mode == Mode::stuck ? model.breakaway_mode(x, u_switch) : model.mode_at(x, u_switch);
     zero_length_pieces = part.t == piece_start ? zero_length_pieces + 1 : 0;
     if (zero_length_pieces > 8) {
       result.status = IntegrationStatus::step_size_underflow;

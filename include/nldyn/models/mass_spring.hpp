@@ -86,6 +86,7 @@ class MassSpring : public ModelTypes<typename SpringLaw::Scalar, 2, 1> {
                              parameters.mass);
     detail::require_positive(detail::parameter_name("MassSpring", "g", "gravity [m/s^2]"),
                              parameters.gravity);
+    inverse_mass_ = Scalar(1) / parameters.mass;
   }
 
   const Parameters& parameters() const { return parameters_; }
@@ -101,7 +102,7 @@ class MassSpring : public ModelTypes<typename SpringLaw::Scalar, 2, 1> {
   /// f = (0, 0) exactly; one breaking away accelerates against the static level. Precondition
   /// for a softening spring: in_domain(x) (see f_checked).
   State f(const State& x, const Input& u) const {
-    return State(x(1), (u(0) - spring_.force(x(0)) - friction_force(x, u)) / parameters_.mass);
+    return State(x(1), (u(0) - spring_.force(x(0)) - friction_force(x, u)) * inverse_mass_);
   }
 
   /// df/dx = [[0, 1], [-g'(x1) / m, -F_f'(x2) / m]]. For dry friction, off x2 = 0 this is the
@@ -115,7 +116,7 @@ class MassSpring : public ModelTypes<typename SpringLaw::Scalar, 2, 1> {
     } else {
       // One division shared by both entries: at this size a division costs more than the
       // rest of the Jacobian together.
-      const Scalar inverse_mass = Scalar(1) / parameters_.mass;
+      const Scalar& inverse_mass = inverse_mass_;
       StateJacobian A;
       A << Scalar(0), Scalar(1), -spring_.force_derivative(x(0)) * inverse_mass,
           -friction_.force_derivative(x(1), normal_force()) * inverse_mass;
@@ -129,7 +130,7 @@ class MassSpring : public ModelTypes<typename SpringLaw::Scalar, 2, 1> {
     if constexpr (is_switched) {
       return jacobian_u(x, u, mode_at(x, u));
     } else {
-      return InputJacobian(Scalar(0), Scalar(1) / parameters_.mass);
+      return InputJacobian(Scalar(0), inverse_mass_);
     }
   }
 
@@ -142,11 +143,10 @@ class MassSpring : public ModelTypes<typename SpringLaw::Scalar, 2, 1> {
       if (x(1) == Scalar(0) && mode != Mode::stuck) e.f = f(x, u);
       return e;
     } else {
-      const Scalar& m = parameters_.mass;
       const Scalar n = normal_force();
       Evaluation e;
-      e.f << x(1), (u(0) - spring_.force(x(0)) - friction_.force(x(1), n)) / m;
-      const Scalar inverse_mass = Scalar(1) / m;
+      const Scalar& inverse_mass = inverse_mass_;
+      e.f << x(1), (u(0) - spring_.force(x(0)) - friction_.force(x(1), n)) * inverse_mass;
       e.jacobian_x << Scalar(0), Scalar(1), -spring_.force_derivative(x(0)) * inverse_mass,
           -friction_.force_derivative(x(1), n) * inverse_mass;
       e.jacobian_u << Scalar(0), inverse_mass;
@@ -165,8 +165,8 @@ class MassSpring : public ModelTypes<typename SpringLaw::Scalar, 2, 1> {
   State f(const State& x, const Input& u, Mode mode) const {
     if (mode == Mode::stuck) return State::Zero();
     return State(x(1),
-                 (u(0) - spring_.force(x(0)) - friction_.slip_force(x(1), normal_force(), mode)) /
-                     parameters_.mass);
+                 (u(0) - spring_.force(x(0)) - friction_.slip_force(x(1), normal_force(), mode)) *
+                     inverse_mass_);
   }
 
   /// df/dx of `f(x, u, mode)`: [[0, 1], [-g'/m, -slip_force'/m]], or 0 when stuck.
@@ -174,8 +174,8 @@ class MassSpring : public ModelTypes<typename SpringLaw::Scalar, 2, 1> {
   StateJacobian jacobian_x(const State& x, const Input& /*u*/, Mode mode) const {
     if (mode == Mode::stuck) return StateJacobian::Zero();
     StateJacobian A;
-    A << Scalar(0), Scalar(1), -spring_.force_derivative(x(0)) / parameters_.mass,
-        -friction_.slip_force_derivative(x(1), normal_force(), mode) / parameters_.mass;
+    A << Scalar(0), Scalar(1), -spring_.force_derivative(x(0)) * inverse_mass_,
+        -friction_.slip_force_derivative(x(1), normal_force(), mode) * inverse_mass_;
     return A;
   }
 
@@ -183,7 +183,7 @@ class MassSpring : public ModelTypes<typename SpringLaw::Scalar, 2, 1> {
   template <class F = Friction, std::enable_if_t<F::is_switched, int> = 0>
   InputJacobian jacobian_u(const State& /*x*/, const Input& /*u*/, Mode mode) const {
     if (mode == Mode::stuck) return InputJacobian::Zero();
-    return InputJacobian(Scalar(0), Scalar(1) / parameters_.mass);
+    return InputJacobian(Scalar(0), inverse_mass_);
   }
 
   /// f, df/dx and df/du of `mode` in one call.
@@ -196,12 +196,11 @@ class MassSpring : public ModelTypes<typename SpringLaw::Scalar, 2, 1> {
       e.jacobian_u.setZero();
       return e;
     }
-    const Scalar& m = parameters_.mass;
     const Scalar n = normal_force();
-    e.f << x(1), (u(0) - spring_.force(x(0)) - friction_.slip_force(x(1), n, mode)) / m;
-    e.jacobian_x << Scalar(0), Scalar(1), -spring_.force_derivative(x(0)) / m,
-        -friction_.slip_force_derivative(x(1), n, mode) / m;
-    e.jacobian_u << Scalar(0), Scalar(1) / m;
+    e.f << x(1), (u(0) - spring_.force(x(0)) - friction_.slip_force(x(1), n, mode)) * inverse_mass_;
+    e.jacobian_x << Scalar(0), Scalar(1), -spring_.force_derivative(x(0)) * inverse_mass_,
+        -friction_.slip_force_derivative(x(1), n, mode) * inverse_mass_;
+    e.jacobian_u << Scalar(0), inverse_mass_;
     return e;
   }
 
@@ -229,6 +228,14 @@ class MassSpring : public ModelTypes<typename SpringLaw::Scalar, 2, 1> {
     if (x(1) > Scalar(0)) return Mode::slipping_forward;
     if (x(1) < Scalar(0)) return Mode::slipping_backward;
     if (!(breakaway_margin(x, u) > Scalar(0))) return Mode::stuck;
+    return breakaway_mode(x, u);
+  }
+
+  /// The slipping mode a mass at rest breaks away into: the direction of u - g(x1). A hybrid
+  /// integrator uses it where the stuck guard reached zero, since there breakaway_margin is
+  /// zero to rounding and mode_at may still answer stuck.
+  template <class F = Friction, std::enable_if_t<F::is_switched, int> = 0>
+  Mode breakaway_mode(const State& x, const Input& u) const {
     return u(0) - spring_.force(x(0)) > Scalar(0) ? Mode::slipping_forward
                                                   : Mode::slipping_backward;
   }
@@ -380,6 +387,9 @@ class MassSpring : public ModelTypes<typename SpringLaw::Scalar, 2, 1> {
   Parameters parameters_;
   Spring spring_;
   Friction friction_;
+  // 1/m, so that f and the Jacobians multiply instead of divide: a division costs as much
+  // as the rest of a polynomial spring's f (BENCHMARKS.md, Duffing).
+  Scalar inverse_mass_;
 };
 
 /// `MassSpring` from its parts, deducing the law types.

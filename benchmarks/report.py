@@ -133,12 +133,16 @@ def adaptive(runs):
     if not table:
         return
     print("## Adaptive work-precision, pendulum theta0 = 2.5, t in [0, 1000]\n")
+    # The benchmark argument is twice the number of decades: tol = 10^(-argument / 2).
+    def tol_name(argument):
+        return f"1e-{argument // 2}" if argument % 2 == 0 else f"10^-{argument / 2:g}"
+
     print("| method | tol | RHS evals | accepted | rejected | error at t=1000 | time (us) |")
     print("|---|---|---|---|---|---|---|")
     for method in sorted(table):
         for exponent in sorted(table[method]):
             r = table[method][exponent]
-            print(f"| {method} | 1e-{exponent} | {int(r['rhs_evaluations'])} | "
+            print(f"| {method} | {tol_name(exponent)} | {int(r['rhs_evaluations'])} | "
                   f"{int(r['accepted_steps'])} | {int(r['rejected_steps'])} | {fmt(r['error'])} | "
                   f"{fmt(r['ns'] / 1e3)} |")
     print()
@@ -148,7 +152,8 @@ def adaptive(runs):
         print("| tol | RHS evals ratio | error ratio | time ratio |")
         print("|---|---|---|---|")
         worst = {"rhs": 0.0, "error": 0.0, "time": 0.0}
-        for exponent in sorted(set(dp) & set(od)):
+        # At the decades 1e-3 ... 1e-13, the tolerances issue 8 states the target at.
+        for exponent in sorted(e for e in set(dp) & set(od) if e % 2 == 0):
             a, b = dp[exponent], od[exponent]
             rhs = a["rhs_evaluations"] / b["rhs_evaluations"]
             err = a["error"] / b["error"] if b["error"] > 0 else float("nan")
@@ -156,7 +161,7 @@ def adaptive(runs):
             worst["rhs"] = max(worst["rhs"], rhs)
             worst["error"] = max(worst["error"], err)
             worst["time"] = max(worst["time"], time)
-            print(f"| 1e-{exponent} | {fmt(rhs)} | {fmt(err)} | {fmt(time)} |")
+            print(f"| {tol_name(exponent)} | {fmt(rhs)} | {fmt(err)} | {fmt(time)} |")
         print()
         target("DP54 / dopri5 RHS evaluations (worst tolerance)", worst["rhs"], 1.0)
         target("DP54 / dopri5 error (worst tolerance)", worst["error"], 1.0)
@@ -175,7 +180,7 @@ def adaptive(runs):
                 if r["error"] <= level:
                     t = r["ns"] / 1e3
                     if library not in best or t < best[library][0]:
-                        best[library] = (t, f"{method} 1e-{exponent}")
+                        best[library] = (t, f"{method} {tol_name(exponent)}")
         if "nldyn" in best and "odeint" in best:
             ratio = best["nldyn"][0] / best["odeint"][0]
             worst = max(worst, ratio)

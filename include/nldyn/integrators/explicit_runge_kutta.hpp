@@ -16,6 +16,7 @@
 
 #include "nldyn/core/scalar_traits.hpp"
 #include "nldyn/integrators/butcher_tableau.hpp"
+#include "nldyn/integrators/detail/state_copy.hpp"
 #include "nldyn/integrators/detail/static_for.hpp"
 #include "nldyn/integrators/hermite_interpolation.hpp"
 #include "nldyn/integrators/step_size_control.hpp"
@@ -61,11 +62,6 @@ constexpr int nonzero_weights() {
   return count;
 }
 
-// Small fixed-size states are combined component by component in scalar code.
-template <class State>
-inline constexpr bool combine_per_component =
-    State::SizeAtCompileTime != Eigen::Dynamic&& State::SizeAtCompileTime <= 16;
-
 /// Keeps one component's value out of the compiler's SLP vectoriser: without it GCC and Clang
 /// pack the components of a small state into one SIMD register, which makes every component
 /// of the next stage wait for the slowest one (a sin or a division) and costs 15-30% on the
@@ -85,21 +81,6 @@ EIGEN_ALWAYS_INLINE void keep_scalar(Scalar& value) {
   }
 #endif
   (void)value;
-}
-
-/// out = in; for small fixed-size states component by component, so that the copy stays in
-/// scalar registers instead of packing the state into one SIMD register (which would make
-/// every component wait for the slowest, e.g. the sin of one stage; see BENCHMARKS.md).
-template <class State>
-EIGEN_ALWAYS_INLINE void copy_state(State& out, const State& in) {
-  if constexpr (combine_per_component<State>) {
-    static_for<0, State::SizeAtCompileTime>([&](auto component) {
-      constexpr Eigen::Index n = decltype(component)::value;
-      out.coeffRef(n) = in.coeff(n);
-    });
-  } else {
-    out = in;
-  }
 }
 
 /// out = base + h * sum_j Row::weight(j) k[j], or h * sum_j ... when `base` is null.

@@ -102,7 +102,7 @@ IntegrationResult<State> integrate_adaptive(System& system, const State& x0,
 
     // Accepted. F at the new point: the FSAL stage, or one more evaluation.
     if constexpr (Method::fsal) {
-      f_new = k[Method::stages - 1];
+      copy_state(f_new, k[Method::stages - 1]);
     } else {
       f_new = system(t_new, x_new);
       ++stats.rhs_evaluations;
@@ -126,7 +126,7 @@ IntegrationResult<State> integrate_adaptive(System& system, const State& x0,
         complete_step(result, options, output_times, events, observer, t, t_new, x_new, state_at);
     if (end == StepEnd::finished) return result;
     h = min(controller.after_accept(step, err), max_step);
-    x = result.x;
+    copy_state(x, result.x);
     if (end == StepEnd::restarted) {
       // The state changed at an event: F must be evaluated afresh there.
       k[0] = system(result.t, x);
@@ -135,7 +135,7 @@ IntegrationResult<State> integrate_adaptive(System& system, const State& x0,
       continue;
     }
     if (!f_new_finite) return fail(IntegrationStatus::non_finite_state, t_new);
-    k[0] = f_new;
+    copy_state(k[0], f_new);
   }
   result.failure_time = result.t;
   finish_events(result, events);

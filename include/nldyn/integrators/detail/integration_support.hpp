@@ -15,6 +15,7 @@
 #include "nldyn/core/errors.hpp"
 #include "nldyn/core/scalar_traits.hpp"
 #include "nldyn/integrators/detail/event_locator.hpp"
+#include "nldyn/integrators/detail/state_copy.hpp"
 #include "nldyn/integrators/events.hpp"
 #include "nldyn/integrators/integrate_options.hpp"
 #include "nldyn/integrators/integration_result.hpp"
@@ -274,7 +275,7 @@ StepEnd complete_step(IntegrationResult<State>& result,
   }
   if (output_times.pending()) output_times.record_within(t_new, result.trajectory, state_at);
   result.t = t_new;
-  result.x = x_new;
+  copy_state(result.x, x_new);
   if (options.record_steps) result.trajectory.push_back(t_new, x_new);
   if (!notify(observer, t_new, x_new)) {
     result.status = IntegrationStatus::stopped_by_observer;

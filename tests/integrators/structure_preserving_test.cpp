@@ -107,6 +107,25 @@ TEST_CASE("Verlet keeps the frictionless cart-pole's energy bounded over 1e6 ste
   CHECK(rk4.late > verlet.late);
 }
 
+TEST_CASE("Semi-implicit Euler drifts on the cart-pole, whose mass matrix depends on theta",
+          "[integrators][symplectic]") {
+  // The velocity-form update (v from the acceleration at the old state, then q from the new
+  // v) is symplectic only when the momenta are a constant multiple of the velocities, as for
+  // the pendulum above. The cart-pole's kinetic energy has the configuration-dependent mass
+  // matrix M(theta) (Khalil (A.41)-(A.42)), so the update is neither symplectic nor symmetric
+  // and its energy error grows. Verlet, symmetric, keeps it bounded (test above).
+  const nldyn::CartPole<> cart_pole;
+  const Eigen::Vector4d x0(2.5, 0.0, 0.0, 0.0);
+  const double dt = 1e-3;
+  const long n = 1'000'000;
+  const auto euler = energy_errors<nldyn::SemiImplicitEuler>(cart_pole, x0, dt, n);
+  const auto verlet = energy_errors<nldyn::StormerVerlet>(cart_pole, x0, dt, n);
+  INFO("semi-implicit Euler " << euler.early << " -> " << euler.late << ", Verlet " << verlet.early
+                              << " -> " << verlet.late);
+  CHECK(euler.late > 4 * euler.early);  // measured ~8x over the 1000 s
+  CHECK(verlet.late <= 1.1 * verlet.early);
+}
+
 TEST_CASE("Verlet is time-reversible", "[integrators][symplectic]") {
   for (int which = 0; which < 2; ++which) {
     const double dt = 0.01;

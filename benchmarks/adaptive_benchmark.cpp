@@ -93,9 +93,10 @@ using OdeintState = std::array<double, 2>;
 /// The plain pendulum in odeint's signature, counting its evaluations.
 struct CountingPendulum {
   std::int64_t* evaluations;
+  nldyn::bench::PlainPendulum rhs;
   void operator()(const OdeintState& x, OdeintState& dxdt, double) const {
     ++*evaluations;
-    nldyn::bench::PlainPendulum{}(x.data(), dxdt.data());
+    rhs(x.data(), dxdt.data());
   }
 };
 
@@ -110,7 +111,7 @@ void BM_Adaptive_odeint(benchmark::State& state) {
   for (auto _ : state) {
     evaluations = accepted = rejected = 0;
     auto stepper = odeint::make_controlled<ErrorStepper>(tolerance, tolerance);
-    const CountingPendulum system{&evaluations};
+    const CountingPendulum system{&evaluations, nldyn::bench::plain_pendulum()};
     x = nldyn::bench::pendulum_x0();
     double t = 0.0;
     double dt = 0.01;

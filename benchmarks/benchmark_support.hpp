@@ -31,6 +31,17 @@
 
 namespace nldyn::bench {
 
+/// `value`, hidden from the optimiser. Every variant gets its model this way and so reads
+/// the parameters at run time, as an application that loads them does; otherwise defaults
+/// such as a = 1, b = 0 fold into the code of whichever variant the compiler sees through.
+template <class T>
+T opaque(T value) {
+#if defined(__GNUC__)
+  __asm__ __volatile__("" : : "g"(&value) : "memory");
+#endif
+  return value;
+}
+
 // ---- the problems ------------------------------------------------------------------------
 
 constexpr double kPendulumTheta0 = 2.5;  // rad from hanging; a large swing, period ~ 9.8
@@ -73,6 +84,9 @@ struct PlainCartPole {
     dx[3] = (-mass_length * mass_length * gravity * s * c + inertia_about_pivot * q) / delta;
   }
 };
+
+inline PlainPendulum plain_pendulum() { return opaque(PlainPendulum{}); }
+inline PlainCartPole plain_cart_pole() { return opaque(PlainCartPole{}); }
 
 inline std::array<double, 2> pendulum_x0() { return {kPendulumTheta0, 0.0}; }
 inline std::array<double, 4> cart_pole_x0() { return {kCartPoleTheta0, 0.0, 0.0, 0.0}; }
@@ -135,8 +149,8 @@ NLDYN_BENCH_NOINLINE IntegrationResult<State> nldyn_fixed(const System& system, 
   return integrate(Method{}, system, x0, 0.0, static_cast<double>(steps) * h, options);
 }
 
-inline auto pendulum_system() { return unforced(Pendulum<>{}); }
-inline auto cart_pole_system() { return unforced(CartPole<>{}); }
+inline auto pendulum_system() { return opaque(unforced(Pendulum<>{})); }
+inline auto cart_pole_system() { return opaque(unforced(CartPole<>{})); }
 
 // ---- Boost.Odeint ------------------------------------------------------------------------
 

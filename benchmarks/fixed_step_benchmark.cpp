@@ -68,12 +68,12 @@ void run_plain(benchmark::State& state, const Rhs& rhs, const std::array<double,
 }
 
 void BM_Rk4Pendulum_plain(benchmark::State& state) {
-  run_plain(state, nldyn::bench::PlainPendulum{}, nldyn::bench::pendulum_x0());
+  run_plain(state, nldyn::bench::plain_pendulum(), nldyn::bench::pendulum_x0());
 }
 BENCHMARK(BM_Rk4Pendulum_plain)->Unit(benchmark::kMillisecond);
 
 void BM_Rk4CartPole_plain(benchmark::State& state) {
-  run_plain(state, nldyn::bench::PlainCartPole{}, nldyn::bench::cart_pole_x0());
+  run_plain(state, nldyn::bench::plain_cart_pole(), nldyn::bench::cart_pole_x0());
 }
 BENCHMARK(BM_Rk4CartPole_plain)->Unit(benchmark::kMillisecond);
 
@@ -89,14 +89,14 @@ void run_eigen(benchmark::State& state, const Rhs& rhs, const Eigen::Matrix<doub
 }
 
 void BM_Rk4Pendulum_eigenloop(benchmark::State& state) {
-  run_eigen<nldyn::bench::PlainPendulum, 2>(state, {},
+  run_eigen<nldyn::bench::PlainPendulum, 2>(state, nldyn::bench::plain_pendulum(),
                                             Eigen::Vector2d(nldyn::bench::kPendulumTheta0, 0.0));
 }
 BENCHMARK(BM_Rk4Pendulum_eigenloop)->Unit(benchmark::kMillisecond);
 
 void BM_Rk4CartPole_eigenloop(benchmark::State& state) {
   run_eigen<nldyn::bench::PlainCartPole, 4>(
-      state, nldyn::bench::PlainCartPole{},
+      state, nldyn::bench::plain_cart_pole(),
       Eigen::Vector4d(nldyn::bench::kCartPoleTheta0, 0.0, 0.0, 0.0));
 }
 BENCHMARK(BM_Rk4CartPole_eigenloop)->Unit(benchmark::kMillisecond);
@@ -122,22 +122,23 @@ template <class State>
 using OdeintRk4Classic = boost::numeric::odeint::runge_kutta4_classic<State>;
 
 void BM_Rk4Pendulum_odeint_rk4(benchmark::State& state) {
-  run_odeint<OdeintRk4>(state, nldyn::bench::PlainPendulum{}, nldyn::bench::pendulum_x0());
+  run_odeint<OdeintRk4>(state, nldyn::bench::plain_pendulum(), nldyn::bench::pendulum_x0());
 }
 BENCHMARK(BM_Rk4Pendulum_odeint_rk4)->Unit(benchmark::kMillisecond);
 
 void BM_Rk4Pendulum_odeint_rk4classic(benchmark::State& state) {
-  run_odeint<OdeintRk4Classic>(state, nldyn::bench::PlainPendulum{}, nldyn::bench::pendulum_x0());
+  run_odeint<OdeintRk4Classic>(state, nldyn::bench::plain_pendulum(), nldyn::bench::pendulum_x0());
 }
 BENCHMARK(BM_Rk4Pendulum_odeint_rk4classic)->Unit(benchmark::kMillisecond);
 
 void BM_Rk4CartPole_odeint_rk4(benchmark::State& state) {
-  run_odeint<OdeintRk4>(state, nldyn::bench::PlainCartPole{}, nldyn::bench::cart_pole_x0());
+  run_odeint<OdeintRk4>(state, nldyn::bench::plain_cart_pole(), nldyn::bench::cart_pole_x0());
 }
 BENCHMARK(BM_Rk4CartPole_odeint_rk4)->Unit(benchmark::kMillisecond);
 
 void BM_Rk4CartPole_odeint_rk4classic(benchmark::State& state) {
-  run_odeint<OdeintRk4Classic>(state, nldyn::bench::PlainCartPole{}, nldyn::bench::cart_pole_x0());
+  run_odeint<OdeintRk4Classic>(state, nldyn::bench::plain_cart_pole(),
+                               nldyn::bench::cart_pole_x0());
 }
 BENCHMARK(BM_Rk4CartPole_odeint_rk4classic)->Unit(benchmark::kMillisecond);
 #endif

@@ -26,37 +26,37 @@ double run(const char* kernel, std::int64_t steps) {
     return nldyn_fixed<nldyn::RungeKutta4>(cart_pole_system(), x0, kFixedStep, steps).x(0);
   }
   if (std::strcmp(kernel, "pendulum_plain") == 0) {
-    return plain_rk4(PlainPendulum{}, pendulum_x0(), kFixedStep, steps)[0];
+    return plain_rk4(plain_pendulum(), pendulum_x0(), kFixedStep, steps)[0];
   }
   if (std::strcmp(kernel, "cart_pole_plain") == 0) {
-    return plain_rk4(PlainCartPole{}, cart_pole_x0(), kFixedStep, steps)[0];
+    return plain_rk4(plain_cart_pole(), cart_pole_x0(), kFixedStep, steps)[0];
   }
   if (std::strcmp(kernel, "pendulum_eigenloop") == 0) {
-    return eigen_rk4<PlainPendulum, 2>({}, Eigen::Vector2d(kPendulumTheta0, 0.0), kFixedStep,
-                                       steps)(0);
+    return eigen_rk4<PlainPendulum, 2>(plain_pendulum(), Eigen::Vector2d(kPendulumTheta0, 0.0),
+                                       kFixedStep, steps)(0);
   }
   if (std::strcmp(kernel, "cart_pole_eigenloop") == 0) {
     return eigen_rk4<PlainCartPole, 4>(
-        PlainCartPole{}, Eigen::Vector4d(kCartPoleTheta0, 0.0, 0.0, 0.0), kFixedStep, steps)(0);
+        plain_cart_pole(), Eigen::Vector4d(kCartPoleTheta0, 0.0, 0.0, 0.0), kFixedStep, steps)(0);
   }
 #if NLDYN_BENCH_HAVE_ODEINT
   using boost::numeric::odeint::runge_kutta4;
   using boost::numeric::odeint::runge_kutta4_classic;
   if (std::strcmp(kernel, "pendulum_odeint_rk4") == 0) {
-    return odeint_fixed<runge_kutta4<std::array<double, 2>>>(PlainPendulum{}, pendulum_x0(),
+    return odeint_fixed<runge_kutta4<std::array<double, 2>>>(plain_pendulum(), pendulum_x0(),
                                                              kFixedStep, steps)[0];
   }
   if (std::strcmp(kernel, "pendulum_odeint_rk4classic") == 0) {
-    return odeint_fixed<runge_kutta4_classic<std::array<double, 2>>>(PlainPendulum{}, pendulum_x0(),
-                                                                     kFixedStep, steps)[0];
+    return odeint_fixed<runge_kutta4_classic<std::array<double, 2>>>(
+        plain_pendulum(), pendulum_x0(), kFixedStep, steps)[0];
   }
   if (std::strcmp(kernel, "cart_pole_odeint_rk4") == 0) {
-    return odeint_fixed<runge_kutta4<std::array<double, 4>>>(PlainCartPole{}, cart_pole_x0(),
+    return odeint_fixed<runge_kutta4<std::array<double, 4>>>(plain_cart_pole(), cart_pole_x0(),
                                                              kFixedStep, steps)[0];
   }
   if (std::strcmp(kernel, "cart_pole_odeint_rk4classic") == 0) {
     return odeint_fixed<runge_kutta4_classic<std::array<double, 4>>>(
-        PlainCartPole{}, cart_pole_x0(), kFixedStep, steps)[0];
+        plain_cart_pole(), cart_pole_x0(), kFixedStep, steps)[0];
   }
 #endif
   std::fprintf(stderr, "unknown kernel '%s'\n", kernel);

@@ -92,6 +92,9 @@ BENCHMARK_TEMPLATE(BM_Allocations, nldyn::Rodas4);
 BENCHMARK_TEMPLATE(BM_Allocations, nldyn::BackwardEuler);
 BENCHMARK_TEMPLATE(BM_Allocations, nldyn::ImplicitMidpoint);
 BENCHMARK_TEMPLATE(BM_Allocations, nldyn::Trapezoidal);
+BENCHMARK_TEMPLATE(BM_Allocations, nldyn::SemiImplicitEuler);
+BENCHMARK_TEMPLATE(BM_Allocations, nldyn::SymplecticEuler);
+BENCHMARK_TEMPLATE(BM_Allocations, nldyn::StormerVerlet);
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -28,12 +28,28 @@ TEST_CASE("No heap allocation in Rosenbrock integration", "[integrators][allocat
 
 TEMPLATE_TEST_CASE("No heap allocation in implicit and structure-preserving integration",
                    "[integrators][allocation]", nldyn::BackwardEuler, nldyn::ImplicitMidpoint,
-                   nldyn::Trapezoidal, nldyn::SemiImplicitEuler, nldyn::StormerVerlet) {
+                   nldyn::Trapezoidal, nldyn::SemiImplicitEuler, nldyn::SymplecticEuler,
+                   nldyn::StormerVerlet) {
   nldyn::IntegrateOptions<double> options;
   options.dt = 1e-2;
   nldyn::IntegrationResult<nldyn::Pendulum<>::State> result;
   const long long allocations = nldyn::test::allocations_during(
       [&] { result = nldyn::integrate(TestType{}, kPendulum, kX0, 0.0, 10.0, options); });
+  REQUIRE(result.ok());
+  CHECK(result.statistics.accepted_steps == 1000);
+  CHECK(allocations == 0);
+}
+
+TEST_CASE("No heap allocation in symplectic Euler's momentum form (cart-pole)",
+          "[integrators][allocation]") {
+  nldyn::IntegrateOptions<double> options;
+  options.dt = 1e-2;
+  const auto system = nldyn::unforced(nldyn::CartPole<>());
+  nldyn::IntegrationResult<nldyn::CartPole<>::State> result;
+  const long long allocations = nldyn::test::allocations_during([&] {
+    result = nldyn::integrate(nldyn::SymplecticEuler{}, system,
+                              nldyn::CartPole<>::State(2.5, 0.0, 0.0, 0.0), 0.0, 10.0, options);
+  });
   REQUIRE(result.ok());
   CHECK(result.statistics.accepted_steps == 1000);
   CHECK(allocations == 0);

@@ -52,7 +52,8 @@ TEST_CASE("Structure-preserving methods need positions and velocities",
 }
 
 TEMPLATE_TEST_CASE("Structure-preserving methods converge with their order",
-                   "[integrators][symplectic]", nldyn::SemiImplicitEuler, nldyn::StormerVerlet) {
+                   "[integrators][symplectic]", nldyn::SemiImplicitEuler, nldyn::SymplecticEuler,
+                   nldyn::StormerVerlet) {
   INFO(TestType::name);
   const nldyn::test::FrictionlessPendulum pendulum{2.0};
   const auto system = nldyn::unforced(nldyn::Pendulum<>());
@@ -71,13 +72,14 @@ TEMPLATE_TEST_CASE("Structure-preserving methods converge with their order",
   }
 }
 
-TEST_CASE("Symplectic Euler and Verlet keep the pendulum's energy bounded over 1e6 steps",
+TEST_CASE("Both symplectic Eulers and Verlet keep the pendulum's energy bounded over 1e6 steps",
           "[integrators][symplectic]") {
   const nldyn::Pendulum<> pendulum;
   const Eigen::Vector2d x0(2.0, 0.0);  // a large swing, period ~ 9.4
   const double dt = 0.1;
   const long n = 1'000'000;  // ~10^4 periods
   const auto euler = energy_errors<nldyn::SemiImplicitEuler>(pendulum, x0, dt, n);
+  const auto symplectic = energy_errors<nldyn::SymplecticEuler>(pendulum, x0, dt, n);
   const auto verlet = energy_errors<nldyn::StormerVerlet>(pendulum, x0, dt, n);
   const auto rk4 = energy_errors<nldyn::RungeKutta4>(pendulum, x0, dt, n);
   INFO("semi-implicit Euler " << euler.early << " -> " << euler.late << ", Verlet " << verlet.early
@@ -86,6 +88,7 @@ TEST_CASE("Symplectic Euler and Verlet keep the pendulum's energy bounded over 1
   // No drift: the error of the last tenth is no larger than the first tenth's oscillation
   // (a factor 1.1 allows for sampling a slightly different phase).
   CHECK(euler.late <= 1.1 * euler.early);
+  CHECK(symplectic.late <= 1.1 * symplectic.early);
   CHECK(verlet.late <= 1.1 * verlet.early);
   // RK4's error grows linearly in time: ~10x from the first tenth to the last.
   CHECK(rk4.late > 5 * rk4.early);
@@ -107,23 +110,110 @@ TEST_CASE("Verlet keeps the frictionless cart-pole's energy bounded over 1e6 ste
   CHECK(rk4.late > verlet.late);
 }
 
-TEST_CASE("Semi-implicit Euler drifts on the cart-pole, whose mass matrix depends on theta",
+TEST_CASE("Symplectic Euler keeps the cart-pole's energy bounded; semi-implicit Euler drifts",
           "[integrators][symplectic]") {
-  // The velocity-form update (v from the acceleration at the old state, then q from the new
-  // v) is symplectic only when the momenta are a constant multiple of the velocities, as for
-  // the pendulum above. The cart-pole's kinetic energy has the configuration-dependent mass
-  // matrix M(theta) (Khalil (A.41)-(A.42)), so the update is neither symplectic nor symmetric
-  // and its energy error grows. Verlet, symmetric, keeps it bounded (test above).
+  // The velocity-form update of SemiImplicitEuler (v from the acceleration at the old state,
+  // then q from the new v) is symplectic only when the momenta are a constant multiple of
+  // the velocities, as for the pendulum above. The cart-pole's kinetic energy has the
+  // configuration-dependent mass matrix M(theta) (Khalil (A.41)-(A.42)): there the update is
+  // neither symplectic nor symmetric and its energy error grows, while SymplecticEuler, which
+  // steps the momenta p = M(theta) v, keeps it bounded.
   const nldyn::CartPole<> cart_pole;
   const Eigen::Vector4d x0(2.5, 0.0, 0.0, 0.0);
   const double dt = 1e-3;
   const long n = 1'000'000;
-  const auto euler = energy_errors<nldyn::SemiImplicitEuler>(cart_pole, x0, dt, n);
-  const auto verlet = energy_errors<nldyn::StormerVerlet>(cart_pole, x0, dt, n);
-  INFO("semi-implicit Euler " << euler.early << " -> " << euler.late << ", Verlet " << verlet.early
-                              << " -> " << verlet.late);
-  CHECK(euler.late > 4 * euler.early);  // measured ~8x over the 1000 s
-  CHECK(verlet.late <= 1.1 * verlet.early);
+  const auto velocity_form = energy_errors<nldyn::SemiImplicitEuler>(cart_pole, x0, dt, n);
+  const auto canonical = energy_errors<nldyn::SymplecticEuler>(cart_pole, x0, dt, n);
+  INFO("semi-implicit Euler " << velocity_form.early << " -> " << velocity_form.late
+                              << ", symplectic Euler " << canonical.early << " -> "
+                              << canonical.late);
+  CHECK(velocity_form.late > 4 * velocity_form.early);  // measured ~8x over the 1000 s
+  CHECK(canonical.late <= 1.1 * canonical.early);
+  CHECK(canonical.late < velocity_form.late / 4);
+}
+
+namespace {
+// One step of `Method` on the frictionless cart-pole as a map of the canonical variables
+// z = (theta, y, p_theta, p_y).
+template <class Method>
+Eigen::Vector4d cart_pole_step_map(const nldyn::CartPole<>& model, const Eigen::Vector4d& z,
+                                   double dt) {
+  Eigen::Vector4d x(z(0), 0.0, z(1), 0.0);
+  const Eigen::Vector2d v = model.velocities_from_momenta(x, Eigen::Vector2d(z(2), z(3)));
+  x(1) = v(0);
+  x(3) = v(1);
+  const auto result = nldyn::integrate(Method{}, nldyn::unforced(model), x, 0.0, dt, fixed(dt));
+  REQUIRE(result.ok());
+  const Eigen::Vector2d p = model.generalized_momenta(result.x);
+  return {result.x(0), result.x(2), p(0), p(1)};
+}
+
+// max |Psi^T J Psi - J| for the Jacobian Psi of the step map (central differences): zero
+// exactly when the map is symplectic (HLW Definition VI.2.2).
+template <class Method>
+double symplecticity_defect(const nldyn::CartPole<>& model, const Eigen::Vector4d& z, double dt) {
+  Eigen::Matrix4d psi;
+  const double delta = 1e-6;
+  for (int j = 0; j < 4; ++j) {
+    Eigen::Vector4d plus = z;
+    Eigen::Vector4d minus = z;
+    plus(j) += delta;
+    minus(j) -= delta;
+    psi.col(j) = (cart_pole_step_map<Method>(model, plus, dt) -
+                  cart_pole_step_map<Method>(model, minus, dt)) /
+                 (2 * delta);
+  }
+  Eigen::Matrix4d j_matrix = Eigen::Matrix4d::Zero();
+  j_matrix.topRightCorner<2, 2>() = Eigen::Matrix2d::Identity();
+  j_matrix.bottomLeftCorner<2, 2>() = -Eigen::Matrix2d::Identity();
+  return (psi.transpose() * j_matrix * psi - j_matrix).cwiseAbs().maxCoeff();
+}
+}  // namespace
+
+TEST_CASE("Symplectic Euler's step is a symplectic map of the cart-pole's (q, p)",
+          "[integrators][symplectic]") {
+  const nldyn::CartPole<> cart_pole;
+  const double dt = 0.05;
+  for (const Eigen::Vector4d& z :
+       {Eigen::Vector4d(2.5, 0.0, 0.3, -0.2), Eigen::Vector4d(0.4, 1.0, -0.5, 0.8),
+        Eigen::Vector4d(-1.2, -0.3, 1.0, 0.1)}) {
+    const double canonical = symplecticity_defect<nldyn::SymplecticEuler>(cart_pole, z, dt);
+    const double velocity_form = symplecticity_defect<nldyn::SemiImplicitEuler>(cart_pole, z, dt);
+    INFO("z = " << z.transpose() << ": defect " << canonical << " (symplectic Euler), "
+                << velocity_form << " (semi-implicit Euler)");
+    // Central differences of step 1e-6 leave ~1e-9; the velocity form is off by O(dt).
+    CHECK(canonical < 1e-7);
+    CHECK(velocity_form > 1e-4);
+  }
+}
+
+TEST_CASE(
+    "Symplectic Euler: exact momentum balance, and semi-implicit Euler's result when M is "
+    "constant",
+    "[integrators][symplectic]") {
+  SECTION("the cart-pole's horizontal momentum changes by exactly h (F - k y') per step") {
+    const nldyn::CartPole<> cart_pole;  // k = 0, F = 0: p_y is conserved
+    const Eigen::Vector4d x0(2.5, 0.4, 0.0, 0.1);
+    const double p0 = cart_pole.momentum(x0);
+    double worst = 0;
+    const auto result =
+        nldyn::integrate(nldyn::SymplecticEuler{}, nldyn::unforced(cart_pole), x0, 0.0, 100.0,
+                         fixed(0.01), [&](double, const Eigen::Vector4d& x) {
+                           worst = std::max(worst, std::abs(cart_pole.momentum(x) - p0));
+                         });
+    REQUIRE(result.ok());
+    CHECK(worst < 1e-12);  // rounding of 10^4 steps
+  }
+  SECTION("the pendulum: the same numbers as semi-implicit Euler") {
+    const auto system = nldyn::unforced(nldyn::Pendulum<>());
+    const Eigen::Vector2d x0(2.0, 0.5);
+    const auto canonical =
+        nldyn::integrate(nldyn::SymplecticEuler{}, system, x0, 0.0, 10.0, fixed(0.01));
+    const auto velocity_form =
+        nldyn::integrate(nldyn::SemiImplicitEuler{}, system, x0, 0.0, 10.0, fixed(0.01));
+    REQUIRE(canonical.ok());
+    CHECK(canonical.x == velocity_form.x);
+  }
 }
 
 TEST_CASE("Verlet is time-reversible", "[integrators][symplectic]") {

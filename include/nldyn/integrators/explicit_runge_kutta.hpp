@@ -185,9 +185,10 @@ class ExplicitRungeKutta {
       return Tableau::order;
     }
   }();
-  /// The PI controller's default beta: Hairer's DOPRI5 uses 0.04, his DOP853 0.
-  static constexpr double default_beta =
-      detail::HasThirdOrderEstimator<Tableau>::value ? 0.0 : 0.04;
+  /// The controller: PI gain beta 0.04 as in Hairer's DOPRI5, 0 for DOP853 as in his DOP853;
+  /// h held for changes under 5% down or 10% up (StepSizeControl::hold_low).
+  static constexpr ControllerDefaults controller_defaults{
+      detail::HasThirdOrderEstimator<Tableau>::value ? 0.0 : 0.04, 0.95, 1.1};
 
   template <class State>
   using Stages = std::array<State, total_stages>;

@@ -21,15 +21,17 @@ struct StepSizeControl {
   /// 5(4) and 3(2) pairs as in Hairer's DOPRI5, 0 for DOP853 as in Hairer's DOP853).
   Scalar beta = Scalar(-1);
   /// After an accepted step, h is kept unchanged when the controller's factor lies in
-  /// [hold_low, hold_high]: while the proposed change is under 5% down or 10% up. The held
-  /// step's predicted error norm is then at most (safety / hold_low)^(p+1) ~ 0.8, so it
-  /// still passes the error test, and on small systems the next step need not wait for the
-  /// factor's log and exp: a predicted branch replaces that data dependence (DOPRI5 on the
-  /// pendulum: 18% less time for 1% more evaluations, BENCHMARKS.md). hold_low = hold_high
-  /// = 1 gives Hairer's controller exactly. Requires
-  /// min_factor <= hold_low <= 1 <= hold_high <= max_factor.
-  Scalar hold_low = Scalar(0.95);
-  Scalar hold_high = Scalar(1.1);
+  /// [hold_low, hold_high]. Negative (the default) selects the method's values: for the
+  /// explicit pairs (0.95, 1.1), i.e. h is kept while the proposed change is under 5% down or
+  /// 10% up; the held step's predicted error norm is then at most (safety / hold_low)^(p+1)
+  /// ~ 0.8, so it still passes the error test, and on small systems the next step need not
+  /// wait for the factor's log and exp: a predicted branch replaces that data dependence
+  /// (DOPRI5 on the pendulum: 18% less time for 1% more evaluations, BENCHMARKS.md). For
+  /// Rosenbrock methods (1, 1): no holding, since their steps cost an LU factorisation and
+  /// gain nothing from it. hold_low = hold_high = 1 gives Hairer's controller exactly.
+  /// Otherwise requires min_factor <= hold_low <= 1 <= hold_high <= max_factor.
+  Scalar hold_low = Scalar(-1);
+  Scalar hold_high = Scalar(-1);
 };
 
 /// Newton's iteration of the implicit fixed-step methods (implicit_fixed_step.hpp). With

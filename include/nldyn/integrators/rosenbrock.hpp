@@ -46,8 +46,9 @@ class Rosenbrock {
   static constexpr const char* name = Tableau::name;
   /// The error estimate is of order error_order: local error h^(error_order + 1).
   static constexpr int controller_order = Tableau::error_order;
-  /// PI gain on the previous error, as for the explicit 5(4) pairs.
-  static constexpr double default_beta = 0.04;
+  /// The controller: PI gain 0.04 on the previous error, as for the explicit 5(4) pairs, and
+  /// no holding of h (see StepSizeControl::hold_low).
+  static constexpr ControllerDefaults controller_defaults{0.04, 1.0, 1.0};
 
   template <class State>
   using Stages = std::array<State, stages>;

@@ -82,13 +82,29 @@ class ErrorTolerances {
 /// the classic I controller; Hairer uses beta = 0.04 for DOPRI5 and 0 for DOP853. After a
 /// rejection the step only shrinks (h_new <= h), and err_old is kept at least 1e-4. A factor
 /// within [hold_low, hold_high] keeps h unchanged (StepSizeControl).
+/// A method's values for the StepSizeControl fields left negative (beta, hold_low and
+/// hold_high); each adaptive method declares them as `controller_defaults`.
+struct ControllerDefaults {
+  double beta;
+  double hold_low;
+  double hold_high;
+};
+
 template <class Scalar>
 class PIController {
  public:
-  PIController(const StepSizeControl<Scalar>& control, int estimate_order, Scalar default_beta)
-      : control_(control), beta_(control.beta < 0 ? default_beta : control.beta) {
+  PIController(const StepSizeControl<Scalar>& control, int estimate_order,
+               const ControllerDefaults& defaults)
+      : control_(control) {
     using Real = real_scalar_t<Scalar>;
+    auto or_default = [](Scalar& field, double value) {
+      if (field < Scalar(0)) field = Scalar(static_cast<Real>(value));
+    };
+    or_default(control_.beta, defaults.beta);
+    or_default(control_.hold_low, defaults.hold_low);
+    or_default(control_.hold_high, defaults.hold_high);
     validate(control_);
+    beta_ = control_.beta;
     alpha_ = Scalar(Real(1) / static_cast<Real>(estimate_order + 1)) - Scalar(Real(0.75)) * beta_;
   }
 
@@ -143,17 +159,21 @@ class PIController {
                     control.max_factor, "finite and > 1");
     detail::require(is_finite(control.beta) && control.beta < Scalar(0.2), prefix("beta"),
                     control.beta, "finite and < 0.2 (negative: method default)");
-    detail::require(is_finite(control.hold_low) && control.hold_low >= control.min_factor &&
-                        control.hold_low <= 1,
-                    prefix("hold_low"), control.hold_low, "in [min_factor, 1]");
-    detail::require(is_finite(control.hold_high) && control.hold_high >= 1 &&
-                        control.hold_high <= control.max_factor,
-                    prefix("hold_high"), control.hold_high, "in [1, max_factor]");
+    detail::require(is_finite(control.hold_low) &&
+                        (control.hold_low < 0 ||
+                         (control.hold_low >= control.min_factor && control.hold_low <= 1)),
+                    prefix("hold_low"), control.hold_low,
+                    "in [min_factor, 1] (negative: method default)");
+    detail::require(is_finite(control.hold_high) &&
+                        (control.hold_high < 0 ||
+                         (control.hold_high >= 1 && control.hold_high <= control.max_factor)),
+                    prefix("hold_high"), control.hold_high,
+                    "in [1, max_factor] (negative: method default)");
   }
 
  private:
-  StepSizeControl<Scalar> control_;
-  Scalar beta_;
+  StepSizeControl<Scalar> control_;  // with the method's defaults filled in
+  Scalar beta_{};
   Scalar alpha_{};
   static constexpr double kLogMinErrOld = -9.210340371976184;  // log(1e-4), Hairer's floor
   Scalar log_err_old_ = Scalar(kLogMinErrOld);

@@ -7,8 +7,17 @@
 /// (`position_indices`, `velocity_indices`, as the nldyn mechanical models and the closed
 /// systems built from them do).
 ///   - `SemiImplicitEuler`: v_new = v + h a(t, q, v), q_new = q + h v_new. One evaluation
-///     per step; order 1; symplectic for a = a(t, q) (separable Hamiltonians). The variant
+///     per step; order 1; symplectic for a = a(t, q) with a constant mass matrix (separable
+///     Hamiltonians: the pendulum, the mass-spring), not for the cart-pole. The variant
 ///     reinforcement-learning cart-pole environments call "semi-implicit euler".
+///   - `SymplecticEuler`: the symplectic Euler method in the canonical variables (q, p),
+///         p_new = p + h g(q, v*),   v* = M(q)^-1 p_new,   q_new = q + h v*,
+///     with p = M(q) v the momenta and g = dL/dq + Q their rate (HLW (VI.3.1), momenta
+///     first). For a system whose model offers its Lagrangian form (`generalized_momenta`,
+///     `generalized_force`, `velocities_from_momenta`, as `CartPole` does) this is
+///     symplectic although the mass matrix depends on q, where `SemiImplicitEuler` is not;
+///     otherwise M is taken constant and g = a, and for a = a(t, q) the result equals
+///     `SemiImplicitEuler`'s. Order 1; the implicit v* is found by fixed-point iteration.
 ///   - `StormerVerlet` (velocity Verlet for a = a(q)):
 ///         v_half = v + h/2 a(t, q, v_half)
 ///         q_new  = q + h v_half
@@ -26,6 +35,7 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
 #include <Eigen/Core>
 
@@ -60,6 +70,43 @@ constexpr void require_mechanical_structure() {
         "every state component must be a position or a velocity");
   }
 }
+}  // namespace detail
+
+namespace detail {
+/// True when the closed system's model offers its Lagrangian form (see SymplecticEuler).
+template <class System, class = void>
+struct HasLagrangianForm : std::false_type {};
+template <class System>
+struct HasLagrangianForm<
+    System, std::void_t<decltype(std::declval<const System&>().model().generalized_force(
+                            std::declval<const typename System::State&>(),
+                            std::declval<const typename System::Input&>())),
+                        decltype(std::declval<const System&>().model().generalized_momenta(
+                            std::declval<const typename System::State&>())),
+                        decltype(std::declval<const System&>().model().velocities_from_momenta(
+                            std::declval<const typename System::State&>(),
+                            std::declval<const System&>().model().generalized_momenta(
+                                std::declval<const typename System::State&>())))>>
+    : std::true_type {};
+
+/// Fixed-point convergence of an implicit velocity stage, shared by the structure-preserving
+/// steppers: converged when the last change is at rounding level; stalled (no longer
+/// contracting) is accepted only near the fixed point.
+template <class Scalar>
+struct FixedPointTest {
+  using Real = real_scalar_t<Scalar>;
+  Scalar previous_change = Scalar(std::numeric_limits<Real>::infinity());
+  enum class Verdict { converged, stalled, continuing };
+  Verdict judge(const Scalar& change, const Scalar& size) {
+    const Real eps = std::numeric_limits<Real>::epsilon();
+    if (change <= Scalar(2 * eps) * size) return Verdict::converged;
+    if (change >= previous_change) {
+      return change <= Scalar(std::sqrt(eps)) * size ? Verdict::converged : Verdict::stalled;
+    }
+    previous_change = change;
+    return Verdict::continuing;
+  }
+};
 }  // namespace detail
 
 /// True when `System` declares positions and velocities.
@@ -102,6 +149,135 @@ struct SemiImplicitEuler {
   };
 };
 
+/// Symplectic Euler in the canonical variables: momenta first, then positions with the
+/// velocities of the new momenta at the old positions. Order 1; symplectic also for a
+/// configuration-dependent mass matrix when the model offers its Lagrangian form.
+struct SymplecticEuler {
+  static constexpr MethodKind kind = MethodKind::structure_preserving;
+  static constexpr const char* name = "symplectic Euler";
+  static constexpr int order = 1;
+  static constexpr bool has_error_estimate = false;
+  static constexpr int max_fixed_point_iterations = 50;
+
+  template <class State>
+  class Stepper {
+   public:
+    using Scalar = typename State::Scalar;
+    static constexpr bool uses_start_derivative = true;
+
+    Stepper(const IntegrateOptions<Scalar>& /*options*/, const State& /*x0*/) {}
+
+    template <class System>
+    bool step(System& system, const Scalar& t, const State& x, const State& f, const Scalar& h,
+              State& x_new, IntegrationStatistics& stats) {
+      using Sys = std::decay_t<System>;
+      detail::require_mechanical_structure<Sys, State>();
+      if constexpr (detail::HasMechanicalStructure<Sys>::value) {
+        return symplectic_euler_step<Sys>(system, t, x, f, h, x_new, stats);
+      } else {
+        return false;
+      }
+    }
+
+   private:
+    template <class Sys>
+    static constexpr std::size_t dofs = Sys::velocity_indices.size();
+    template <class Sys>
+    using Coordinates = Eigen::Matrix<Scalar, static_cast<int>(dofs<Sys>), 1>;
+
+    // p = M(q) v, or v when the mass matrix is taken constant.
+    template <class Sys, class System>
+    static Coordinates<Sys> momenta(const System& system, const State& x) {
+      if constexpr (detail::HasLagrangianForm<Sys>::value) {
+        return system.model().generalized_momenta(x);
+      } else {
+        Coordinates<Sys> v;
+        for (std::size_t i = 0; i < dofs<Sys>; ++i) v(i) = x(Sys::velocity_indices[i]);
+        return v;
+      }
+    }
+
+    // v = M(q)^-1 p at the positions of x.
+    template <class Sys, class System>
+    static Coordinates<Sys> velocities(const System& system, const State& x,
+                                       const Coordinates<Sys>& p) {
+      if constexpr (detail::HasLagrangianForm<Sys>::value) {
+        return system.model().velocities_from_momenta(x, p);
+      } else {
+        (void)system, (void)x;
+        return p;
+      }
+    }
+
+    // dp/dt at (t, x): one evaluation of the model.
+    template <class Sys, class System>
+    static Coordinates<Sys> momentum_rate(System& system, const Scalar& t, const State& x,
+                                          IntegrationStatistics& stats) {
+      ++stats.rhs_evaluations;
+      if constexpr (detail::HasLagrangianForm<Sys>::value) {
+        return system.model().generalized_force(x, system.input(t, x));
+      } else {
+        const State g = system(t, x);
+        Coordinates<Sys> a;
+        for (std::size_t i = 0; i < dofs<Sys>; ++i) a(i) = g(Sys::velocity_indices[i]);
+        return a;
+      }
+    }
+
+    template <class Sys, class System>
+    static bool symplectic_euler_step(System& system, const Scalar& t, const State& x,
+                                      const State& f, const Scalar& h, State& x_new,
+                                      IntegrationStatistics& stats) {
+      using std::abs;
+      using std::max;
+      constexpr std::size_t n = dofs<Sys>;
+      const Coordinates<Sys> p = momenta<Sys>(system, x);
+      // First guess of p_new from the rate at (q, v): from F(t, x) when M is constant.
+      Coordinates<Sys> rate;
+      if constexpr (detail::HasLagrangianForm<Sys>::value) {
+        rate = momentum_rate<Sys>(system, t, x, stats);
+      } else {
+        for (std::size_t i = 0; i < n; ++i) rate(i) = f(Sys::velocity_indices[i]);
+      }
+      Coordinates<Sys> p_new = p + h * rate;
+      // y = (q, v*): the positions stay those of x while v* = M(q)^-1 p_new is iterated.
+      State y = x;
+      Coordinates<Sys> v_star = velocities<Sys>(system, x, p_new);
+      for (std::size_t i = 0; i < n; ++i) y(Sys::velocity_indices[i]) = v_star(i);
+      detail::FixedPointTest<Scalar> test;
+      bool converged = false;
+      for (int k = 0; k < max_fixed_point_iterations; ++k) {
+        rate = momentum_rate<Sys>(system, t, y, stats);
+        if (!all_finite(rate)) return false;
+        p_new = p + h * rate;
+        v_star = velocities<Sys>(system, x, p_new);
+        Scalar change(0);
+        Scalar size(1);
+        for (std::size_t i = 0; i < n; ++i) {
+          const int v = Sys::velocity_indices[i];
+          change = max(change, Scalar(abs(Scalar(v_star(i) - y(v)))));
+          size = max(size, Scalar(abs(v_star(i))));
+          y(v) = v_star(i);
+        }
+        const auto verdict = test.judge(change, size);
+        if (verdict == detail::FixedPointTest<Scalar>::Verdict::continuing) continue;
+        converged = verdict == detail::FixedPointTest<Scalar>::Verdict::converged;
+        break;
+      }
+      if (!converged) return false;
+      x_new = x;
+      for (std::size_t i = 0; i < n; ++i) {
+        const int q = Sys::position_indices[i];
+        x_new(q) = x(q) + h * v_star(i);
+      }
+      // The state carries velocities: those of p_new at the new positions.
+      const Coordinates<Sys> v_new = velocities<Sys>(system, x_new, p_new);
+      for (std::size_t i = 0; i < n; ++i) x_new(Sys::velocity_indices[i]) = v_new(i);
+      return true;
+    }
+  };
+};
+
 /// Stormer-Verlet (velocity Verlet): order 2, symmetric, symplectic for separable
 /// Hamiltonians. Three evaluations of F per step when a = a(t, q) (two plus the check of the
 /// implicit half step), more when a depends on v.
@@ -136,19 +312,17 @@ struct StormerVerlet {
     template <class Sys, class System>
     static bool verlet_step(System& system, const Scalar& t, const State& x, const State& f,
                             const Scalar& h, State& x_new, IntegrationStatistics& stats) {
-      using Real = real_scalar_t<Scalar>;
       using std::abs;
       using std::max;
       constexpr std::size_t n = Sys::velocity_indices.size();
       const Scalar half = h / Scalar(2);
-      const Real eps = std::numeric_limits<Real>::epsilon();
       // y holds (q, v_half); its first guess is v + h/2 a(t, q, v).
       State y = x;
       for (std::size_t i = 0; i < n; ++i) {
         const int v = Sys::velocity_indices[i];
         y(v) = x(v) + half * f(v);
       }
-      Scalar previous_change = std::numeric_limits<Real>::infinity();
+      detail::FixedPointTest<Scalar> test;
       bool converged = false;
       for (int k = 0; k < max_fixed_point_iterations; ++k) {
         const State g = system(t, y);
@@ -163,16 +337,11 @@ struct StormerVerlet {
           size = max(size, Scalar(abs(updated)));
           y(v) = updated;
         }
-        if (change <= Scalar(2 * eps) * size) {
-          converged = true;
-          break;
-        }
-        // Rounding floor: the iteration no longer contracts, but is close to the fixed point.
-        if (change >= previous_change) {
-          converged = change <= Scalar(std::sqrt(eps)) * size;
-          break;
-        }
-        previous_change = change;
+        // Rounding floor: a stalled iteration is accepted only close to the fixed point.
+        const auto verdict = test.judge(change, size);
+        if (verdict == detail::FixedPointTest<Scalar>::Verdict::continuing) continue;
+        converged = verdict == detail::FixedPointTest<Scalar>::Verdict::converged;
+        break;
       }
       if (!converged) return false;
       for (std::size_t i = 0; i < n; ++i) {

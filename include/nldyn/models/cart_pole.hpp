@@ -436,6 +436,39 @@ class CartPole : public ModelTypes<ScalarType, 4, 1> {
     return u(0) - parameters_.cart_friction * x(3);
   }
 
+  // ---- Lagrangian form (for SymplecticEuler, integrators/structure_preserving.hpp) ---------
+  //
+  // L = T - V with T = q'^T M(theta) q' / 2 (the mass matrix of CartPoleMassMatrixForm),
+  // V = m g L cos(theta), generalised coordinates q = (theta, y) and the non-conservative
+  // forces Q = (0, F - k y'). The kinetic energy depends on theta, so the momenta are not
+  // proportional to the velocities: an integrator that is to be symplectic must step p.
+
+  /// (theta, y)-shaped vectors: velocities, momenta, generalised forces.
+  using Coordinates = Eigen::Matrix<Scalar, 2, 1>;
+
+  /// p = dL/dq' = M(theta) (theta', y') [kg m^2/s, kg m/s]; p(1) is `momentum(x)`.
+  Coordinates generalized_momenta(const State& x) const {
+    return mass_matrix(x(0)) * Coordinates(x(1), x(3));
+  }
+
+  /// dp/dt = dL/dq + Q = (m g L sin(theta) - m L sin(theta) theta' y', F - k y') by
+  /// Lagrange's equations; dT/dtheta = q'^T (dM/dtheta) q' / 2 = -m L sin(theta) theta' y'.
+  /// With dM/dt q' moved to the right this is the mass-matrix form r(q, q', F).
+  Coordinates generalized_force(const State& x, const Input& u) const {
+    using std::sin;
+    return Coordinates(mass_length_ * sin(x(0)) * (parameters_.gravity - x(1) * x(3)),
+                       momentum_rate(x, u));
+  }
+
+  /// (theta', y') = M(theta)^-1 p at the angle of x, by Cramer's rule (det M = Delta(theta)).
+  Coordinates velocities_from_momenta(const State& x, const Coordinates& p) const {
+    using std::cos;
+    const Scalar mlc = mass_length_ * cos(x(0));
+    const Scalar inverse_delta = Scalar(1) / (inertia_about_pivot_ * total_mass_ - mlc * mlc);
+    return Coordinates((total_mass_ * p(0) - mlc * p(1)) * inverse_delta,
+                       (inertia_about_pivot_ * p(1) - mlc * p(0)) * inverse_delta);
+  }
+
   /// The unforced equilibria with the cart at `cart_position`: (0, 0, y, 0) "upright"
   /// (unstable) and (pi, 0, y, 0) "hanging". Every y is an equilibrium (a line of them);
   /// angles 2 pi n apart are the same configuration. A constant F != 0 has none.

@@ -30,13 +30,12 @@ IntegrationResult<State> integrate_adaptive(System& system, const State& x0,
                                             const IntegrateOptions<typename State::Scalar>& options,
                                             Observer& observer, Events& event_set) {
   using Scalar = typename State::Scalar;
-  using Real = real_scalar_t<Scalar>;
   using std::abs;
   using std::min;
 
   const ErrorTolerances<State> tolerances(options, x0.size());
   PIController<Scalar> controller(options.control, Method::controller_order,
-                                  Scalar(static_cast<Real>(Method::default_beta)));
+                                  Method::controller_defaults);
   // Hairer's stiffness test (Dormand-Prince 5(4) only; a no-op for other methods).
   StiffnessDetection<Method, Scalar> stiffness;
   validate_adaptive_options(options);

@@ -28,13 +28,12 @@ IntegrationResult<State> integrate_rosenbrock(
     const typename State::Scalar& t1, const IntegrateOptions<typename State::Scalar>& options,
     Observer& observer) {
   using Scalar = typename State::Scalar;
-  using Real = real_scalar_t<Scalar>;
   using std::abs;
   using std::min;
 
   const ErrorTolerances<State> tolerances(options, x0.size());
   PIController<Scalar> controller(options.control, Method::controller_order,
-                                  Scalar(static_cast<Real>(Method::default_beta)));
+                                  Method::controller_defaults);
   validate_adaptive_options(options);
 
   IntegrationResult<State> result = initial_result(t0, x0);

@@ -106,33 +106,37 @@ class PIController {
     validate(control_);
     beta_ = control_.beta;
     alpha_ = Scalar(Real(1) / static_cast<Real>(estimate_order + 1)) - Scalar(Real(0.75)) * beta_;
+    using std::log;
+    log_hold_low_ = log(Scalar(control_.hold_low / control_.safety));
+    log_hold_high_ = log(Scalar(control_.hold_high / control_.safety));
+    log_unit_ = log(Scalar(Scalar(1) / control_.safety));
   }
 
   /// The next step size after accepting a step of size h with error norm err <= 1.
   Scalar after_accept(const Scalar& h, const Scalar& err) {
-    using std::max;
-    using std::min;
-    using std::pow;
-    const Scalar safe_err = max(err, Scalar(1e-10));
-    // err^(-alpha) err_old^beta as one exp of logs, with log(err_old) kept from the previous
-    // step: two pow calls were a fifth of the adaptive loop's instructions on small systems
-    // (BENCHMARKS.md). log(max(err, 1e-4)) = max(log(safe_err), log(1e-4)).
     using std::exp;
     using std::log;
-    Scalar factor;
-    if (beta_ == Scalar(0)) {
-      factor = control_.safety * pow(safe_err, -alpha_);
-    } else {
-      const Scalar log_err = log(safe_err);
-      factor = control_.safety * exp(beta_ * log_err_old_ - alpha_ * log_err);
-      log_err_old_ = max(log_err, Scalar(kLogMinErrOld));
-    }
-    factor = min(control_.max_factor, max(control_.min_factor, factor));
-    if (rejected_) factor = min(factor, Scalar(1));
+    using std::max;
+    using std::min;
+    // factor = safety err^-alpha err_old^beta = safety exp(e), e = beta log(err_old) -
+    // alpha log(err), with log(err_old) kept from the previous step (two pow calls were a
+    // fifth of the adaptive loop's instructions on small systems, BENCHMARKS.md);
+    // log(max(err, 1e-4)) = max(log(err), log(1e-4)).
+    const Scalar log_err = log(max(err, Scalar(1e-10)));
+    const Scalar e = beta_ * log_err_old_ - alpha_ * log_err;
+    log_err_old_ = max(log_err, Scalar(kLogMinErrOld));
+    const bool after_rejection = rejected_;
     rejected_ = false;
-    // Holding h turns the next step's data dependence on this factor into a branch, which
-    // the processor predicts and runs ahead of (integrate_options.hpp, hold_low).
-    if (factor >= control_.hold_low && factor <= control_.hold_high) return h;
+    // Holding h turns the next step's data dependence on the factor into a branch, which
+    // the processor predicts and runs ahead of (integrate_options.hpp, hold_low). The test
+    // is made on e, so that a held step costs no exp. After a rejection the factor is at
+    // most 1: any e >= log(1 / safety) also leaves h as it is.
+    if ((e >= log_hold_low_ && e <= log_hold_high_) || (after_rejection && e >= log_unit_)) {
+      return h;
+    }
+    Scalar factor = control_.safety * exp(e);
+    factor = min(control_.max_factor, max(control_.min_factor, factor));
+    if (after_rejection) factor = min(factor, Scalar(1));
     return h * factor;
   }
 
@@ -175,6 +179,10 @@ class PIController {
   StepSizeControl<Scalar> control_;  // with the method's defaults filled in
   Scalar beta_{};
   Scalar alpha_{};
+  // The hold band and factor 1 as bounds on log(factor / safety).
+  Scalar log_hold_low_{};
+  Scalar log_hold_high_{};
+  Scalar log_unit_{};
   static constexpr double kLogMinErrOld = -9.210340371976184;  // log(1e-4), Hairer's floor
   Scalar log_err_old_ = Scalar(kLogMinErrOld);
   bool rejected_ = false;

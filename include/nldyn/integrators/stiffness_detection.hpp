@@ -44,16 +44,23 @@ class StiffnessDetection {
   template <class Stages, class State>
   bool after_accept(const Scalar& h, const State& x, const State& x_new, const Stages& k) {
     if constexpr (enabled) {
-      using std::abs;
-      using std::sqrt;
       using Tableau = typename Method::tableau_type;
       State y6;
       detail::combine_stages<detail::StageRow<Tableau, 5>>(y6, &x, h, k);
-      const Scalar numerator = (k[6] - k[5]).squaredNorm();
-      const Scalar denominator = (x_new - y6).squaredNorm();
+      // Component by component: the stages were written that way, and whole-vector loads of
+      // them could not be forwarded from those stores (detail/state_copy.hpp).
+      Scalar numerator(0);
+      Scalar denominator(0);
+      for (Eigen::Index i = 0; i < x.size(); ++i) {
+        const Scalar dk = k[6].coeff(i) - k[5].coeff(i);
+        const Scalar dy = x_new.coeff(i) - y6.coeff(i);
+        numerator += dk * dk;
+        denominator += dy * dy;
+      }
       if (!(denominator > Scalar(0))) return false;
-      const Scalar h_lambda = abs(h) * sqrt(numerator / denominator);
-      if (h_lambda > Scalar(stability_bound)) {
+      // |h| sqrt(numerator / denominator) > 3.25, without the square root and the division.
+      const Scalar bound = Scalar(stability_bound);
+      if (h * h * numerator > bound * bound * denominator) {
         non_stiff_ = 0;
         ++stiff_;
         if (stiff_ == stiff_steps_to_report && !reported_) {

@@ -105,7 +105,7 @@ EIGEN_ALWAYS_INLINE void combine_stages(State& out, const typename NonDeduced<St
     // One stage (every row of RK4, and the first rows of most tableaus): h * weight is
     // shared by the components, one multiplication and one addition each.
     const Scalar hw = h * static_cast<Real>(Row::weight(first));
-    static_for<0, State::SizeAtCompileTime>([&](auto component) {
+    static_for<0, State::SizeAtCompileTime>([&](auto component) NLDYN_DETAIL_INLINE_LAMBDA {
       constexpr Eigen::Index n = decltype(component)::value;
       Scalar value =
           base != nullptr ? Scalar((*base)(n) + hw * k[first](n)) : Scalar(hw * k[first](n));
@@ -119,12 +119,12 @@ EIGEN_ALWAYS_INLINE void combine_stages(State& out, const typename NonDeduced<St
     // a_j k_j first and scaling by h afterwards put two more operations on that critical
     // path, about 7 cycles per stage; BENCHMARKS.md). The products h a_j are shared by
     // the components.
-    static_for<0, State::SizeAtCompileTime>([&](auto component) {
+    static_for<0, State::SizeAtCompileTime>([&](auto component) NLDYN_DETAIL_INLINE_LAMBDA {
       constexpr Eigen::Index n = decltype(component)::value;
       const Scalar h_first = h * static_cast<Real>(Row::weight(first));
       Scalar value = base != nullptr ? Scalar((*base)(n) + h_first * k[first](n))
                                      : Scalar(h_first * k[first](n));
-      static_for<first + 1, Row::count>([&](auto stage) {
+      static_for<first + 1, Row::count>([&](auto stage) NLDYN_DETAIL_INLINE_LAMBDA {
         constexpr int j = decltype(stage)::value;
         if constexpr (Row::weight(j) != 0) {
           value += Scalar(h * static_cast<Real>(Row::weight(j))) * k[j](n);
@@ -135,7 +135,7 @@ EIGEN_ALWAYS_INLINE void combine_stages(State& out, const typename NonDeduced<St
     });
   } else {
     out = (h * static_cast<Real>(Row::weight(first))) * k[first];
-    static_for<first + 1, Row::count>([&](auto stage) {
+    static_for<first + 1, Row::count>([&](auto stage) NLDYN_DETAIL_INLINE_LAMBDA {
       constexpr int j = decltype(stage)::value;
       if constexpr (Row::weight(j) != 0) out += (h * static_cast<Real>(Row::weight(j))) * k[j];
     });
@@ -201,7 +201,7 @@ class ExplicitRungeKutta {
                                           const State& x, const typename State::Scalar& h,
                                           Stages<State>& k, State& x_new) {
     using Real = real_scalar_t<typename State::Scalar>;
-    detail::static_for<1, Tableau::stages>([&](auto stage) {
+    detail::static_for<1, Tableau::stages>([&](auto stage) NLDYN_DETAIL_INLINE_LAMBDA {
       constexpr int i = decltype(stage)::value;
       State& argument = (fsal && i == Tableau::stages - 1) ? x_new : k[i];
       detail::combine_stages<detail::StageRow<Tableau, i>>(argument, &x, h, k);
@@ -262,7 +262,7 @@ class ExplicitRungeKutta {
     if constexpr (detail::HasExtraDenseStages<Tableau>::value) {
       using Real = real_scalar_t<typename State::Scalar>;
       State argument;
-      detail::static_for<Tableau::stages, total_stages>([&](auto stage) {
+      detail::static_for<Tableau::stages, total_stages>([&](auto stage) NLDYN_DETAIL_INLINE_LAMBDA {
         constexpr int i = decltype(stage)::value;
         detail::combine_stages<detail::DenseStageRow<Tableau, i>>(argument, &x, h, k);
         k[i] = system(t + static_cast<Real>(Tableau::c_dense[i]) * h, argument);
@@ -286,7 +286,7 @@ class ExplicitRungeKutta {
     if constexpr (has_dense_output_v<Tableau>) {
       (void)x_new, (void)f_new;
       State sum = State::Zero(x.size());
-      detail::static_for<0, total_stages>([&](auto stage) {
+      detail::static_for<0, total_stages>([&](auto stage) NLDYN_DETAIL_INLINE_LAMBDA {
         constexpr int j = decltype(stage)::value;
         if constexpr (!detail::dense_row_is_zero<Tableau>(j)) {
           // b_j(theta) = theta (d_0 + theta (d_1 + ...)) by Horner's rule.

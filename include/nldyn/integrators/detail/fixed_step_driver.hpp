@@ -85,6 +85,9 @@ IntegrationResult<State> integrate_fixed_step(
   };
 
   const std::int64_t limit = steps < options.max_steps ? steps : options.max_steps;
+  // Steps after which F at the new point is needed: all but the last, unless dense output
+  // or events need the last step's end derivative too.
+  const std::int64_t steps_needing_derivative = dense || has_events ? steps : steps - 1;
   for (std::int64_t step = 0; step < limit; ++step) {
     const Scalar t_next =
         step + 1 == steps ? t1 : Scalar(t0 + static_cast<Real>(step + 1) * signed_dt);
@@ -104,7 +107,7 @@ IntegrationResult<State> integrate_fixed_step(
     // F at the new point: the next step's first stage (free for FSAL tableaus) and the end
     // derivative of the Hermite interpolant. The last step needs it only for dense output
     // and events.
-    const bool need_derivative = step + 1 < steps || dense || has_events;
+    const bool need_derivative = step < steps_needing_derivative;
     if (need_derivative) {
       if constexpr (Method::fsal) {
         copy_state(f_new, k[Method::stages - 1]);

@@ -26,7 +26,7 @@ inline constexpr bool combine_per_component =
 template <class State>
 EIGEN_ALWAYS_INLINE void copy_state(State& out, const State& in) {
   if constexpr (combine_per_component<State>) {
-    static_for<0, State::SizeAtCompileTime>([&](auto component) {
+    static_for<0, State::SizeAtCompileTime>([&](auto component) NLDYN_DETAIL_INLINE_LAMBDA {
       constexpr Eigen::Index n = decltype(component)::value;
       out.coeffRef(n) = in.coeff(n);
     });

@@ -182,9 +182,9 @@ TEST_CASE("Stick-slip: no breakaway is missed, whichever side of the zero the ev
       options.atol = tolerance;
       options.record_steps = true;
       const nldyn::CosineSignal<> force{amplitude, 0.5};
-      const auto result = nldyn::integrate_switched(nldyn::DormandPrince54{},
-                                                    nldyn::with_signal(model, force),
-                                                    State(0.0, 0.0), 0.0, 100.0, options);
+      const auto result =
+          nldyn::integrate_switched(nldyn::DormandPrince54{}, nldyn::with_signal(model, force),
+                                    State(0.0, 0.0), 0.0, 100.0, options);
       REQUIRE(result.ok());
       ++runs;
       INFO("amplitude " << amplitude << ", tolerance " << tolerance);

@@ -184,6 +184,11 @@ struct SymplecticEuler {
     static constexpr std::size_t dofs = Sys::velocity_indices.size();
     template <class Sys>
     using Coordinates = Eigen::Matrix<Scalar, static_cast<int>(dofs<Sys>), 1>;
+    // The state index of the i-th velocity.
+    template <class Sys>
+    static int velocity_index(Eigen::Index i) {
+      return Sys::velocity_indices[static_cast<std::size_t>(i)];
+    }
 
     // p = M(q) v, or v when the mass matrix is taken constant.
     template <class Sys, class System>
@@ -192,7 +197,7 @@ struct SymplecticEuler {
         return system.model().generalized_momenta(x);
       } else {
         Coordinates<Sys> v;
-        for (std::size_t i = 0; i < dofs<Sys>; ++i) v(i) = x(Sys::velocity_indices[i]);
+        for (Eigen::Index i = 0; i < v.size(); ++i) v(i) = x(velocity_index<Sys>(i));
         return v;
       }
     }
@@ -219,7 +224,7 @@ struct SymplecticEuler {
       } else {
         const State g = system(t, x);
         Coordinates<Sys> a;
-        for (std::size_t i = 0; i < dofs<Sys>; ++i) a(i) = g(Sys::velocity_indices[i]);
+        for (Eigen::Index i = 0; i < a.size(); ++i) a(i) = g(velocity_index<Sys>(i));
         return a;
       }
     }
@@ -230,20 +235,20 @@ struct SymplecticEuler {
                                       IntegrationStatistics& stats) {
       using std::abs;
       using std::max;
-      constexpr std::size_t n = dofs<Sys>;
+      constexpr auto n = static_cast<Eigen::Index>(dofs<Sys>);
       const Coordinates<Sys> p = momenta<Sys>(system, x);
       // First guess of p_new from the rate at (q, v): from F(t, x) when M is constant.
       Coordinates<Sys> rate;
       if constexpr (detail::HasLagrangianForm<Sys>::value) {
         rate = momentum_rate<Sys>(system, t, x, stats);
       } else {
-        for (std::size_t i = 0; i < n; ++i) rate(i) = f(Sys::velocity_indices[i]);
+        for (Eigen::Index i = 0; i < n; ++i) rate(i) = f(velocity_index<Sys>(i));
       }
       Coordinates<Sys> p_new = p + h * rate;
       // y = (q, v*): the positions stay those of x while v* = M(q)^-1 p_new is iterated.
       State y = x;
       Coordinates<Sys> v_star = velocities<Sys>(system, x, p_new);
-      for (std::size_t i = 0; i < n; ++i) y(Sys::velocity_indices[i]) = v_star(i);
+      for (Eigen::Index i = 0; i < n; ++i) y(velocity_index<Sys>(i)) = v_star(i);
       detail::FixedPointTest<Scalar> test;
       bool converged = false;
       for (int k = 0; k < max_fixed_point_iterations; ++k) {
@@ -253,8 +258,8 @@ struct SymplecticEuler {
         v_star = velocities<Sys>(system, x, p_new);
         Scalar change(0);
         Scalar size(1);
-        for (std::size_t i = 0; i < n; ++i) {
-          const int v = Sys::velocity_indices[i];
+        for (Eigen::Index i = 0; i < n; ++i) {
+          const int v = velocity_index<Sys>(i);
           change = max(change, Scalar(abs(Scalar(v_star(i) - y(v)))));
           size = max(size, Scalar(abs(v_star(i))));
           y(v) = v_star(i);
@@ -266,13 +271,13 @@ struct SymplecticEuler {
       }
       if (!converged) return false;
       x_new = x;
-      for (std::size_t i = 0; i < n; ++i) {
-        const int q = Sys::position_indices[i];
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const int q = Sys::position_indices[static_cast<std::size_t>(i)];
         x_new(q) = x(q) + h * v_star(i);
       }
       // The state carries velocities: those of p_new at the new positions.
       const Coordinates<Sys> v_new = velocities<Sys>(system, x_new, p_new);
-      for (std::size_t i = 0; i < n; ++i) x_new(Sys::velocity_indices[i]) = v_new(i);
+      for (Eigen::Index i = 0; i < n; ++i) x_new(velocity_index<Sys>(i)) = v_new(i);
       return true;
     }
   };

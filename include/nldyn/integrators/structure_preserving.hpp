@@ -109,6 +109,32 @@ struct FixedPointTest {
 };
 }  // namespace detail
 
+namespace detail {
+/// The stepper shared by the structure-preserving methods: it refuses, at compile time, a
+/// system without positions and velocities, and hands the others to the method's
+/// `Kernel::advance<Sys>`. Stateless: these methods keep no workspace between steps.
+template <class Kernel, class State>
+class MechanicalStepper {
+ public:
+  using Scalar = typename State::Scalar;
+  static constexpr bool uses_start_derivative = true;
+
+  MechanicalStepper(const IntegrateOptions<Scalar>& /*options*/, const State& /*x0*/) {}
+
+  template <class System>
+  bool step(System& system, const Scalar& t, const State& x, const State& f, const Scalar& h,
+            State& x_new, IntegrationStatistics& stats) {
+    using Sys = std::decay_t<System>;
+    require_mechanical_structure<Sys, State>();
+    if constexpr (HasMechanicalStructure<Sys>::value) {
+      return Kernel::template advance<Sys>(system, t, x, f, h, x_new, stats);
+    } else {
+      return false;
+    }
+  }
+};
+}  // namespace detail
+
 /// True when `System` declares positions and velocities.
 template <class System>
 inline constexpr bool has_mechanical_structure_v =
@@ -123,30 +149,25 @@ struct SemiImplicitEuler {
   static constexpr bool has_error_estimate = false;
 
   template <class State>
-  class Stepper {
-   public:
+  struct Kernel {
     using Scalar = typename State::Scalar;
-    static constexpr bool uses_start_derivative = true;
 
-    Stepper(const IntegrateOptions<Scalar>& /*options*/, const State& /*x0*/) {}
-
-    template <class System>
-    bool step(System& /*system*/, const Scalar& /*t*/, const State& x, const State& f,
-              const Scalar& h, State& x_new, IntegrationStatistics& /*stats*/) {
-      using Sys = std::decay_t<System>;
-      detail::require_mechanical_structure<Sys, State>();
-      if constexpr (detail::HasMechanicalStructure<Sys>::value) {
-        x_new = x;
-        for (std::size_t i = 0; i < Sys::velocity_indices.size(); ++i) {
-          const int v = Sys::velocity_indices[i];
-          const int q = Sys::position_indices[i];
-          x_new(v) = x(v) + h * f(v);
-          x_new(q) = x(q) + h * x_new(v);
-        }
+    template <class Sys, class System>
+    static bool advance(System& /*system*/, const Scalar& /*t*/, const State& x, const State& f,
+                        const Scalar& h, State& x_new, IntegrationStatistics& /*stats*/) {
+      x_new = x;
+      for (std::size_t i = 0; i < Sys::velocity_indices.size(); ++i) {
+        const int v = Sys::velocity_indices[i];
+        const int q = Sys::position_indices[i];
+        x_new(v) = x(v) + h * f(v);
+        x_new(q) = x(q) + h * x_new(v);
       }
       return true;
     }
   };
+
+  template <class State>
+  using Stepper = detail::MechanicalStepper<Kernel<State>, State>;
 };
 
 /// Symplectic Euler in the canonical variables: momenta first, then positions with the
@@ -160,26 +181,10 @@ struct SymplecticEuler {
   static constexpr int max_fixed_point_iterations = 50;
 
   template <class State>
-  class Stepper {
+  class Kernel {
    public:
     using Scalar = typename State::Scalar;
-    static constexpr bool uses_start_derivative = true;
 
-    Stepper(const IntegrateOptions<Scalar>& /*options*/, const State& /*x0*/) {}
-
-    template <class System>
-    bool step(System& system, const Scalar& t, const State& x, const State& f, const Scalar& h,
-              State& x_new, IntegrationStatistics& stats) {
-      using Sys = std::decay_t<System>;
-      detail::require_mechanical_structure<Sys, State>();
-      if constexpr (detail::HasMechanicalStructure<Sys>::value) {
-        return symplectic_euler_step<Sys>(system, t, x, f, h, x_new, stats);
-      } else {
-        return false;
-      }
-    }
-
-   private:
     template <class Sys>
     static constexpr std::size_t dofs = Sys::velocity_indices.size();
     template <class Sys>
@@ -230,9 +235,8 @@ struct SymplecticEuler {
     }
 
     template <class Sys, class System>
-    static bool symplectic_euler_step(System& system, const Scalar& t, const State& x,
-                                      const State& f, const Scalar& h, State& x_new,
-                                      IntegrationStatistics& stats) {
+    static bool advance(System& system, const Scalar& t, const State& x, const State& f,
+                        const Scalar& h, State& x_new, IntegrationStatistics& stats) {
       using std::abs;
       using std::max;
       constexpr auto n = static_cast<Eigen::Index>(dofs<Sys>);
@@ -281,6 +285,9 @@ struct SymplecticEuler {
       return true;
     }
   };
+
+  template <class State>
+  using Stepper = detail::MechanicalStepper<Kernel<State>, State>;
 };
 
 /// Stormer-Verlet (velocity Verlet): order 2, symmetric, symplectic for separable
@@ -294,29 +301,13 @@ struct StormerVerlet {
   static constexpr int max_fixed_point_iterations = 50;
 
   template <class State>
-  class Stepper {
+  class Kernel {
    public:
     using Scalar = typename State::Scalar;
-    static constexpr bool uses_start_derivative = true;
 
-    Stepper(const IntegrateOptions<Scalar>& /*options*/, const State& /*x0*/) {}
-
-    template <class System>
-    bool step(System& system, const Scalar& t, const State& x, const State& f, const Scalar& h,
-              State& x_new, IntegrationStatistics& stats) {
-      using Sys = std::decay_t<System>;
-      detail::require_mechanical_structure<Sys, State>();
-      if constexpr (detail::HasMechanicalStructure<Sys>::value) {
-        return verlet_step<Sys>(system, t, x, f, h, x_new, stats);
-      } else {
-        return false;
-      }
-    }
-
-   private:
     template <class Sys, class System>
-    static bool verlet_step(System& system, const Scalar& t, const State& x, const State& f,
-                            const Scalar& h, State& x_new, IntegrationStatistics& stats) {
+    static bool advance(System& system, const Scalar& t, const State& x, const State& f,
+                        const Scalar& h, State& x_new, IntegrationStatistics& stats) {
       using std::abs;
       using std::max;
       constexpr std::size_t n = Sys::velocity_indices.size();
@@ -364,6 +355,9 @@ struct StormerVerlet {
       return true;
     }
   };
+
+  template <class State>
+  using Stepper = detail::MechanicalStepper<Kernel<State>, State>;
 };
 
 }  // namespace nldyn

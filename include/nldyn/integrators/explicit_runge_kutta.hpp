@@ -185,10 +185,11 @@ class ExplicitRungeKutta {
       return Tableau::order;
     }
   }();
-  /// The controller: PI gain beta 0.04 as in Hairer's DOPRI5, 0 for DOP853 as in his DOP853;
-  /// h held for changes under 5% down or 10% up (StepSizeControl::hold_low).
-  static constexpr ControllerDefaults controller_defaults{
-      detail::HasThirdOrderEstimator<Tableau>::value ? 0.0 : 0.04, 0.95, 1.1};
+  /// The controller: PI gain beta 0.04 as in Hairer's DOPRI5, for every pair; h held for
+  /// changes under 5% down or 10% up (StepSizeControl::hold_low). Hairer's DOP853 defaults
+  /// to beta = 0, but with it DOP853 rejected 18% of its steps on the pendulum, cart-pole and
+  /// Duffing work-precision runs, and 0.04 took 11% fewer evaluations (BENCHMARKS.md).
+  static constexpr ControllerDefaults controller_defaults{0.04, 0.95, 1.1};
 
   template <class State>
   using Stages = std::array<State, total_stages>;

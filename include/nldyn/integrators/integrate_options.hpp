@@ -17,8 +17,8 @@ struct StepSizeControl {
   Scalar safety = Scalar(0.9);      ///< factor on the optimal step, in (0, 1)
   Scalar min_factor = Scalar(0.2);  ///< smallest ratio h_new / h, in (0, 1)
   Scalar max_factor = Scalar(10);   ///< largest ratio h_new / h, > 1
-  /// PI gain on the previous error; negative selects the method's default (0.04 for the
-  /// 5(4) and 3(2) pairs as in Hairer's DOPRI5, 0 for DOP853 as in Hairer's DOP853).
+  /// PI gain on the previous error; negative selects the method's default (0.04 for every
+  /// explicit pair, as in Hairer's DOPRI5; 0 gives the I controller of Hairer's DOP853).
   Scalar beta = Scalar(-1);
   /// After an accepted step, h is kept unchanged when the controller's factor lies in
   /// [hold_low, hold_high]. Negative (the default) selects the method's values: for the

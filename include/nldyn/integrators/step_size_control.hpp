@@ -79,9 +79,9 @@ class ErrorTolerances {
 /// The PI step-size controller (Gustafsson 1991 in the form of Hairer's DOPRI5):
 ///     h_new = h * clamp(safety * err^(-alpha) * err_old^(beta), min_factor, max_factor)
 /// with alpha = 1/k - 0.75 beta, k the order of the error estimate plus one. beta = 0 gives
-/// the classic I controller; Hairer uses beta = 0.04 for DOPRI5 and 0 for DOP853. After a
-/// rejection the step only shrinks (h_new <= h), and err_old is kept at least 1e-4. A factor
-/// within [hold_low, hold_high] keeps h unchanged (StepSizeControl).
+/// the classic I controller; Hairer uses beta = 0.04 for DOPRI5, as nldyn does for every
+/// explicit pair. After a rejection the step only shrinks (h_new <= h), and err_old is kept
+/// at least 1e-4. A factor within [hold_low, hold_high] keeps h unchanged (StepSizeControl).
 /// A method's values for the StepSizeControl fields left negative (beta, hold_low and
 /// hold_high); each adaptive method declares them as `controller_defaults`.
 struct ControllerDefaults {

@@ -14,9 +14,11 @@
 /// estimates h times the dominant eigenvalue of dF/dx. Where it exceeds 3.25 the step is at
 /// the boundary of DOPRI5's stability region, i.e. stability, not accuracy, limits the step.
 /// After 15 such accepted steps the problem is "probably stiff"; 6 steps below the bound
-/// reset the count. Unlike DOPRI5, which tests only every NSTIFF-th step until a first
-/// positive answer, every accepted step is tested. Methods other than DormandPrince54 get a
-/// detector that never fires.
+/// reset the count. As in DOPRI5, the test runs on every `test_interval`-th accepted step
+/// until it is positive, then on every step until the count resets. DOPRI5's default
+/// interval, NSTIFF = 1000, can leave a short stiff phase unseen; 16 costs little (testing
+/// every step was 3% of the pendulum's adaptive loop, BENCHMARKS.md) and delays a report by
+/// at most 15 steps. Methods other than DormandPrince54 get a detector that never fires.
 
 #include <optional>
 #include <type_traits>
@@ -37,6 +39,7 @@ class StiffnessDetection {
   static constexpr double stability_bound = 3.25;  ///< |h lambda| on DOPRI5's boundary
   static constexpr int stiff_steps_to_report = 15;
   static constexpr int non_stiff_steps_to_reset = 6;
+  static constexpr int test_interval = 16;  ///< accepted steps between tests while not stiff
 
   /// Call after every accepted step (t, x) -> (t + h, x_new) with its stages k (FSAL stage
   /// complete). Returns true exactly once: at the step that completes the 15th consecutive
@@ -44,6 +47,8 @@ class StiffnessDetection {
   template <class Stages, class State>
   bool after_accept(const Scalar& h, const State& x, const State& x_new, const Stages& k) {
     if constexpr (enabled) {
+      if (stiff_ == 0 && ++since_test_ < test_interval) return false;
+      since_test_ = 0;
       using Tableau = typename Method::tableau_type;
       State y6;
       detail::combine_stages<detail::StageRow<Tableau, 5>>(y6, &x, h, k);
@@ -80,6 +85,7 @@ class StiffnessDetection {
  private:
   int stiff_ = 0;
   int non_stiff_ = 0;
+  int since_test_ = 0;
   bool reported_ = false;
 };
 

@@ -73,8 +73,11 @@ struct PlainCartPole {
         friction(p.cart_friction) {}
 
   void operator()(const double* x, double* dx) const {
-    const double s = std::sin(x[0]);
-    const double c = std::cos(x[0]);
+    // sin and cos in one call, as nldyn::sin_cos does (g++ fuses two calls into this one
+    // anyway; Clang does not).
+    double s;
+    double c;
+    ::sincos(x[0], &s, &c);
     const double q = u + mass_length * x[1] * x[1] * s - friction * x[3];
     const double mlc = mass_length * c;
     const double delta = inertia_about_pivot * total_mass - mlc * mlc;

@@ -41,6 +41,7 @@
 #include "nldyn/core/errors.hpp"
 #include "nldyn/core/fixed_capacity_list.hpp"
 #include "nldyn/core/model_types.hpp"
+#include "nldyn/core/sin_cos.hpp"
 
 namespace nldyn {
 
@@ -191,10 +192,8 @@ class CartPoleReduced : public ModelTypes<ScalarType, 2, 1> {
 
   /// x' = f(x, u): x2' = m L (g sin x1 - u cos x1) / (J + m L^2).
   State f(const State& x, const Input& u) const {
-    using std::cos;
-    using std::sin;
-    return State(x(1), mass_length_ * (parameters_.gravity * sin(x(0)) - u(0) * cos(x(0))) /
-                           inertia_about_pivot_);
+    const auto [s, c] = sin_cos(x(0));
+    return State(x(1), mass_length_ * (parameters_.gravity * s - u(0) * c) / inertia_about_pivot_);
   }
 
   /// df/dx = [[0, 1], [m L (g cos x1 + u sin x1) / (J + m L^2), 0]].
@@ -209,10 +208,7 @@ class CartPoleReduced : public ModelTypes<ScalarType, 2, 1> {
 
   /// f, df/dx and df/du in one call, sharing sin and cos of x1.
   Evaluation f_and_jacobians(const State& x, const Input& u) const {
-    using std::cos;
-    using std::sin;
-    const Scalar s = sin(x(0));
-    const Scalar c = cos(x(0));
+    const auto [s, c] = sin_cos(x(0));
     const Scalar& g = parameters_.gravity;
     const Scalar gain = mass_length_ / inertia_about_pivot_;
     Evaluation e;
@@ -500,12 +496,11 @@ class CartPole : public ModelTypes<ScalarType, 4, 1> {
   };
 
   Terms terms(const State& x, const Input& u) const {
-    using std::cos;
-    using std::sin;
     const Scalar& g = parameters_.gravity;
     Terms t;
-    t.s = sin(x(0));
-    t.c = cos(x(0));
+    const auto angle = sin_cos(x(0));
+    t.s = angle.sin;
+    t.c = angle.cos;
     t.q = u(0) + mass_length_ * x(1) * x(1) * t.s - parameters_.cart_friction * x(3);
     const Scalar mlc = mass_length_ * t.c;
     t.delta = inertia_about_pivot_ * total_mass_ - mlc * mlc;

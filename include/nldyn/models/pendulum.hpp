@@ -11,6 +11,7 @@
 #include "nldyn/core/errors.hpp"
 #include "nldyn/core/fixed_capacity_list.hpp"
 #include "nldyn/core/model_types.hpp"
+#include "nldyn/core/sin_cos.hpp"
 
 namespace nldyn {
 
@@ -135,11 +136,8 @@ class Pendulum : public ModelTypes<ScalarType, 2, 1> {
 
   /// f, df/dx and df/du in one call, sharing sin and cos of x1.
   Evaluation f_and_jacobians(const State& x, const Input& u) const {
-    using std::cos;
-    using std::sin;
     const auto& p = parameters_;
-    const Scalar s = sin(x(0));
-    const Scalar c = cos(x(0));
+    const auto [s, c] = sin_cos(x(0));
     Evaluation e;
     e.f << x(1), -p.a * s - p.b * x(1) + p.c * u(0);
     e.jacobian_x << Scalar(0), Scalar(1), -p.a * c, -p.b;

@@ -49,6 +49,13 @@ nldyn_add_benchmark(nldyn_allocation_benchmark SOURCES allocation_benchmark.cpp)
 # The exact pendulum solution needs Boost.Math's Jacobi elliptic functions.
 if(Boost_FOUND)
   nldyn_add_benchmark(nldyn_adaptive_benchmark SOURCES adaptive_benchmark.cpp)
+  # Controller settings against the work-precision targets (counts, not times).
+  nldyn_add_benchmark(nldyn_controller_sweep SOURCES controller_sweep.cpp NO_SMOKE_TEST
+                      NOT_GOOGLE_BENCHMARK)
+  add_test(NAME nldyn_controller_sweep_dp5_grid COMMAND nldyn_controller_sweep dp5-grid --quick)
+  add_test(NAME nldyn_controller_sweep_pi_gain COMMAND nldyn_controller_sweep pi-gain --quick)
+  set_tests_properties(nldyn_controller_sweep_dp5_grid nldyn_controller_sweep_pi_gain
+                       PROPERTIES LABELS benchmark)
 else()
   message(STATUS "nldyn benchmarks: Boost not found, skipping the adaptive work-precision benchmark")
 endif()

@@ -248,7 +248,7 @@ void pi_gain_for(const char* name, const std::vector<double>& betas, int tightes
     double log_sum = 0.0;
     int problems = 0;
     std::printf("%s beta %.2f | evaluations / beta 0:", name, betas[i]);
-    for (int p = 0; p < 3; ++p) {
+    for (std::size_t p = 0; p < 3; ++p) {
       const double ratio = geometric_mean_ratio(curves[i][p], curves[0][p]);
       accepted += curves[i][p].accepted;
       rejected += curves[i][p].rejected;

@@ -6,6 +6,7 @@
 // spread over the state space; the counter "evaluations" lets the report give ns/evaluation.
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <random>
 #include <vector>
 
@@ -20,7 +21,7 @@
 #include "benchmark_support.hpp"
 
 namespace {
-constexpr int kBatch = 256;
+constexpr std::size_t kBatch = 256;
 
 template <class Model>
 struct Batch {
@@ -30,7 +31,7 @@ struct Batch {
   Batch() {
     std::mt19937 generator(8);  // fixed seed: every run evaluates the same states
     std::uniform_real_distribution<double> uniform(-3.0, 3.0);
-    for (int i = 0; i < kBatch; ++i) {
+    for (std::size_t i = 0; i < kBatch; ++i) {
       typename Model::State xi;
       for (Eigen::Index j = 0; j < xi.size(); ++j) xi(j) = uniform(generator);
       typename Model::Input ui;
@@ -45,12 +46,12 @@ template <class Model, class Evaluate>
 void run(benchmark::State& state, const Model& model, Evaluate evaluate) {
   const Batch<Model> batch;
   for (auto _ : state) {
-    for (int i = 0; i < kBatch; ++i) {
+    for (std::size_t i = 0; i < kBatch; ++i) {
       auto value = evaluate(model, batch.x[i], batch.u[i]);
       benchmark::DoNotOptimize(value);
     }
   }
-  state.counters["evaluations"] = kBatch;
+  state.counters["evaluations"] = static_cast<double>(kBatch);
 }
 
 // The evaluations every model is measured with.
@@ -121,7 +122,7 @@ template <class Plain, class Model>
 void run_plain(benchmark::State& state, const Plain& plain) {
   const Batch<Model> batch;
   for (auto _ : state) {
-    for (int i = 0; i < kBatch; ++i) {
+    for (std::size_t i = 0; i < kBatch; ++i) {
       std::array<double, Plain::kDim> dx;
       Plain p = plain;
       p.u = batch.u[i](0);
@@ -129,7 +130,7 @@ void run_plain(benchmark::State& state, const Plain& plain) {
       benchmark::DoNotOptimize(dx);
     }
   }
-  state.counters["evaluations"] = kBatch;
+  state.counters["evaluations"] = static_cast<double>(kBatch);
 }
 
 void BM_EvalPendulum_plain_f(benchmark::State& s) {
@@ -161,12 +162,12 @@ void BM_EvalPendulum_plain_jacobian_x(benchmark::State& state) {
   const Batch<nldyn::Pendulum<>> batch;
   const double a = 1.0, b = 0.1;
   for (auto _ : state) {
-    for (int i = 0; i < kBatch; ++i) {
+    for (std::size_t i = 0; i < kBatch; ++i) {
       std::array<double, 4> jacobian = {0.0, 1.0, -a * std::cos(batch.x[i](0)), -b};
       benchmark::DoNotOptimize(jacobian);
     }
   }
-  state.counters["evaluations"] = kBatch;
+  state.counters["evaluations"] = static_cast<double>(kBatch);
 }
 BENCHMARK(BM_EvalPendulum_plain_jacobian_x);
 

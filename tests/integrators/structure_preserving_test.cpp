@@ -258,3 +258,43 @@ TEST_CASE("Semi-implicit Euler is the reinforcement-learning cart-pole update",
   CHECK((result.x - expected).cwiseAbs().maxCoeff() < 1e-15);
   CHECK(result.statistics.rhs_evaluations == 1);
 }
+
+namespace {
+// The cart-pole with a count of its evaluations of f (the full right-hand side); the
+// Lagrangian form is inherited unchanged.
+struct CountingCartPole : nldyn::CartPole<> {
+  long* f_calls = nullptr;
+  State f(const State& x, const Input& u) const {
+    ++*f_calls;
+    return nldyn::CartPole<>::f(x, u);
+  }
+};
+}  // namespace
+
+TEST_CASE("Symplectic Euler in the Lagrangian form never evaluates the full right-hand side",
+          "[integrators][symplectic]") {
+  // Its first guess of the new momenta comes from dp/dt, so F(t, x) at each step start is
+  // not needed; it is evaluated only when the Hermite dense output asks for it.
+  long f_calls = 0;
+  CountingCartPole model;
+  model.f_calls = &f_calls;
+  const auto system = nldyn::with_input(model, 2.0);
+  const Eigen::Vector4d x0(0.3, 0.0, 0.0, 0.0);
+  auto options = fixed(0.01);
+  const auto result = nldyn::integrate(nldyn::SymplecticEuler{}, system, x0, 0.0, 1.0, options);
+  REQUIRE(result.ok());
+  CHECK(result.statistics.accepted_steps == 100);
+  CHECK(f_calls == 0);
+  // Every counted evaluation is one of dp/dt: at least two per step (the first guess and
+  // one fixed-point iteration).
+  CHECK(result.statistics.rhs_evaluations >= 2 * result.statistics.accepted_steps);
+
+  // The same run with samples: F at the start and at the end of every step, for the
+  // interpolant's slopes; the steps themselves are unchanged.
+  options.t_eval = {0.005, 0.505, 0.995};
+  const auto sampled = nldyn::integrate(nldyn::SymplecticEuler{}, system, x0, 0.0, 1.0, options);
+  REQUIRE(sampled.ok());
+  CHECK(f_calls == 101);
+  CHECK((sampled.x - result.x).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(sampled.statistics.rhs_evaluations == result.statistics.rhs_evaluations + 101);
+}

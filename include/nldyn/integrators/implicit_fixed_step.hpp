@@ -83,6 +83,8 @@ class ImplicitOneStage {
    public:
     using Scalar = typename State::Scalar;
     using Jacobian = detail::JacobianMatrix<State>;
+    /// Whether `step` reads f = F(t, x) at the step start, for every system.
+    template <class System>
     static constexpr bool uses_start_derivative = Coefficients::explicit_weight != 0;
 
     /// Throws std::invalid_argument for invalid tolerances or Newton control.
@@ -110,7 +112,7 @@ class ImplicitOneStage {
       const Scalar hb = h * static_cast<Real>(Coefficients::implicit_weight);
       const Scalar t_stage = t + static_cast<Real>(Coefficients::node) * h;
       State base = x;
-      if constexpr (uses_start_derivative) {
+      if constexpr (uses_start_derivative<System>) {
         base += (h * static_cast<Real>(Coefficients::explicit_weight)) * f;
       } else {
         (void)f;

@@ -117,7 +117,10 @@ template <class Kernel, class State>
 class MechanicalStepper {
  public:
   using Scalar = typename State::Scalar;
-  static constexpr bool uses_start_derivative = true;
+  /// Whether `step` reads f = F(t, x) at the step start: the kernel's answer for the system.
+  template <class System>
+  static constexpr bool uses_start_derivative =
+      Kernel::template uses_start_derivative<std::decay_t<System>>;
 
   MechanicalStepper(const IntegrateOptions<Scalar>& /*options*/, const State& /*x0*/) {}
 
@@ -151,6 +154,8 @@ struct SemiImplicitEuler {
   template <class State>
   struct Kernel {
     using Scalar = typename State::Scalar;
+    template <class Sys>
+    static constexpr bool uses_start_derivative = true;  // the accelerations at the start
 
     template <class Sys, class System>
     static bool advance(System& /*system*/, const Scalar& /*t*/, const State& x, const State& f,
@@ -184,6 +189,9 @@ struct SymplecticEuler {
   class Kernel {
    public:
     using Scalar = typename State::Scalar;
+    // With the Lagrangian form the first guess comes from dp/dt, not from F(t, x).
+    template <class Sys>
+    static constexpr bool uses_start_derivative = !detail::HasLagrangianForm<Sys>::value;
 
     template <class Sys>
     static constexpr std::size_t dofs = Sys::velocity_indices.size();
@@ -304,6 +312,8 @@ struct StormerVerlet {
   class Kernel {
    public:
     using Scalar = typename State::Scalar;
+    template <class Sys>
+    static constexpr bool uses_start_derivative = true;  // the first half kick's guess
 
     template <class Sys, class System>
     static bool advance(System& system, const Scalar& t, const State& x, const State& f,

@@ -14,9 +14,11 @@
 /// A stepper provides
 ///     Stepper(const IntegrateOptions<Scalar>&, const State& x0);
 ///     bool step(System&, t, x, f, h, x_new, IntegrationStatistics&);  // false: solve failed
+///     template <class System>
 ///     static constexpr bool uses_start_derivative;  // needs f = F(t, x) at the step start
 
 #include <cstdint>
+#include <type_traits>
 
 #include "nldyn/integrators/detail/integration_support.hpp"
 #include "nldyn/integrators/hermite_interpolation.hpp"
@@ -49,7 +51,11 @@ IntegrationResult<State> integrate_with_stepper(
   const std::int64_t steps =
       t1 == t0 ? 0 : fixed_step_count(Scalar(forward ? t1 - t0 : t0 - t1), options.dt);
   const bool dense = !options.t_eval.empty();
-  const bool need_derivative = Stepper::uses_start_derivative || dense;
+  // Whether the stepper reads F(t, x) at each step start, for this system (SymplecticEuler
+  // does not when the model offers its Lagrangian form).
+  constexpr bool uses_start_derivative =
+      Stepper::template uses_start_derivative<std::decay_t<System>>;
+  const bool need_derivative = uses_start_derivative || dense;
   OutputTimes<Scalar> output_times(options.t_eval, forward);
   if (!start_at_initial_point(result, system, options, output_times, observer,
                               static_cast<std::size_t>(steps))) {
@@ -79,7 +85,7 @@ IntegrationResult<State> integrate_with_stepper(
     if (!inside_domain(system, x_new)) return fail(IntegrationStatus::domain_left, t_next);
     // F at the new point: the next step's start derivative and the Hermite end slope.
     const bool more = step + 1 < steps;
-    if ((Stepper::uses_start_derivative && more) || dense) {
+    if ((uses_start_derivative && more) || dense) {
       f_new = system(t_next, x_new);
       ++stats.rhs_evaluations;
       if (!all_finite(f_new)) {

@@ -192,6 +192,67 @@ TEST_CASE("Fixed-step: numerical failures are statuses, never silent NaN",
   }
 }
 
+namespace {
+// The same integration through the driver's unobserved loop (no output of any kind) and its
+// observed loop (an observer that only counts). Returns the observer's calls.
+template <class Method, class System, class State>
+long check_unobserved_matches_observed(const System& system, const State& x0, double t1,
+                                       const nldyn::IntegrateOptions<double>& options) {
+  const auto plain = nldyn::integrate(Method{}, system, x0, 0.0, t1, options);
+  long calls = 0;
+  const auto observed = nldyn::integrate(Method{}, system, x0, 0.0, t1, options,
+                                         [&](double, const State&) { ++calls; });
+  CHECK(plain.status == observed.status);
+  CHECK(plain.t == observed.t);
+  CHECK(plain.failure_time == observed.failure_time);
+  CHECK(plain.x == observed.x);  // bit for bit
+  CHECK(plain.statistics.accepted_steps == observed.statistics.accepted_steps);
+  CHECK(plain.statistics.rhs_evaluations == observed.statistics.rhs_evaluations);
+  return calls;
+}
+}  // namespace
+
+TEST_CASE("Fixed-step: a run without output computes exactly what an observed run does",
+          "[integrators][fixed_step]") {
+  nldyn::IntegrateOptions<double> options;
+  options.dt = 0.1;
+  SECTION("success, with the last step shortened onto t1") {
+    const auto pendulum = nldyn::unforced(nldyn::Pendulum<>());
+    CHECK(check_unobserved_matches_observed<nldyn::RungeKutta4>(pendulum, Vector2(2.5, 0.0), 10.05,
+                                                                options) == 1 + 101);
+    CHECK(check_unobserved_matches_observed<nldyn::Heun>(pendulum, Vector2(2.5, 0.0), 10.05,
+                                                         options) == 1 + 101);
+  }
+  SECTION("a stage turns NaN: the last good point is the step's start") {
+    auto system = [](double t, const Scalar1& x) -> Scalar1 {
+      return t > 0.55 ? Scalar1::Constant(std::nan("")) : Scalar1(-x);
+    };
+    // The observer sees t0 and the five good steps' ends.
+    CHECK(check_unobserved_matches_observed<nldyn::RungeKutta4>(
+              system, Scalar1::Constant(1.0).eval(), 2.0, options) == 6);
+  }
+  SECTION("F turns NaN at a new point: the point stands, the run ends there") {
+    // Explicit Euler evaluates F only at step starts, so the step to t = 0.6 succeeds and
+    // F(0.6, x) is the first non-finite value.
+    auto system = [](double t, const Scalar1& x) -> Scalar1 {
+      return t > 0.55 ? Scalar1::Constant(std::nan("")) : Scalar1(-x);
+    };
+    const Scalar1 x0 = Scalar1::Constant(1.0);
+    // The sixth step's end is the result but is not observed: F there is not finite.
+    CHECK(check_unobserved_matches_observed<nldyn::ExplicitEuler>(system, x0, 2.0, options) == 6);
+    const auto result = nldyn::integrate(nldyn::ExplicitEuler{}, system, x0, 0.0, 2.0, options);
+    CHECK(result.status == nldyn::IntegrationStatus::non_finite_state);
+    CHECK(result.statistics.accepted_steps == 6);
+    CHECK_THAT(result.t, WithinAbs(0.6, 1e-15));
+    CHECK_THAT(result.x(0), WithinRel(std::pow(0.9, 6), 1e-14));
+  }
+  SECTION("the step limit") {
+    options.max_steps = 7;
+    CHECK(check_unobserved_matches_observed<nldyn::RungeKutta4>(
+              nldyn::test::LinearOscillator{}, Vector2(1, 0), 5.0, options) == 1 + 7);
+  }
+}
+
 TEST_CASE("Fixed-step: misuse throws std::invalid_argument naming the value",
           "[integrators][fixed_step]") {
   const nldyn::test::LinearOscillator oscillator;

@@ -8,6 +8,7 @@
 /// dense output at requested times.
 
 #include <cstdint>
+#include <type_traits>
 
 #include "nldyn/integrators/detail/integration_support.hpp"
 #include "nldyn/integrators/explicit_runge_kutta.hpp"
@@ -60,122 +61,147 @@ IntegrationResult<State> integrate_fixed_step(
     return result;
   }
 
-  typename Method::template Stages<State> k;
-  State x = x0;
-  State x_new;
-  State f_new;
-  k[0] = system(t0, x0);
+  const State f0 = system(t0, x0);
   ++stats.rhs_evaluations;
-  if (!all_finite(k[0])) return fail(IntegrationStatus::non_finite_state, t0);
-
-  // The loop keeps the time, the state and the work counts in locals and stores them in
-  // `result` once, when it ends: for a small model, stores to the result object on every
-  // step cost as much as the stage arithmetic (BENCHMARKS.md). Every exit goes through
-  // `finish`, so the counts are the same as if they were kept in `result` throughout.
-  Scalar t = t0;
-  std::int64_t accepted = 0;
-  std::int64_t evaluations = stats.rhs_evaluations;
-  auto finish = [&](IntegrationStatus status, const Scalar& when) {
-    stats.accepted_steps = accepted;
-    stats.rhs_evaluations = evaluations;
-    result.t = t;
-    result.x = x;
-    result.status = status;
-    result.failure_time = when;
-  };
+  if (!all_finite(f0)) return fail(IntegrationStatus::non_finite_state, t0);
 
   const std::int64_t limit = steps < options.max_steps ? steps : options.max_steps;
   // Steps after which F at the new point is needed: all but the last, unless dense output
   // or events need the last step's end derivative too.
   const std::int64_t steps_needing_derivative = dense || has_events ? steps : steps - 1;
-  for (std::int64_t step = 0; step < limit; ++step) {
-    const Scalar t_next =
-        step + 1 == steps ? t1 : Scalar(t0 + static_cast<Real>(step + 1) * signed_dt);
-    if constexpr (has_events) {
-      if (t == t_next) continue;  // an event reset landed exactly on this grid point
+
+  // The loop, in two instantiations. `unobserved` is the run without dense output,
+  // recording, events or observer, the common case of a simulation or an RL environment:
+  // none of their branches, and F at the new point goes straight into the next step's first
+  // stage. With the branches in the loop it took 12-15% longer per RK4 step on the pendulum
+  // and the cart-pole (BENCHMARKS.md); the results are the same bit for bit.
+  //
+  // Each instantiation keeps the time, the state, the stages and the work counts in its own
+  // locals and stores them in `result` once, when it ends (`finish`, through which every
+  // exit goes). Locals that the other instantiation hands to the dense output or the
+  // observer would count as escaped in both, and be kept in memory; stores to the result
+  // on every step cost as much as a small model's stage arithmetic.
+  auto run = [&](auto unobserved_tag) NLDYN_DETAIL_INLINE_LAMBDA {
+    constexpr bool unobserved = decltype(unobserved_tag)::value;
+    typename Method::template Stages<State> k;
+    copy_state(k[0], f0);
+    State x = x0;
+    State x_new;
+    State f_next;  // F at the new point; k[0] holds the step start's until the step is done
+    State& f_new = unobserved ? k[0] : f_next;
+    Scalar t = t0;
+    std::int64_t accepted = 0;
+    std::int64_t evaluations = stats.rhs_evaluations;
+    auto finish = [&](IntegrationStatus status, const Scalar& when) {
+      stats.accepted_steps = accepted;
+      stats.rhs_evaluations = evaluations;
+      result.t = t;
+      result.x = x;
+      result.status = status;
+      result.failure_time = when;
+    };
+
+    for (std::int64_t step = 0; step < limit; ++step) {
+      const Scalar t_next =
+          step + 1 == steps ? t1 : Scalar(t0 + static_cast<Real>(step + 1) * signed_dt);
+      if constexpr (has_events) {
+        if (t == t_next) continue;  // an event reset landed exactly on this grid point
+      }
+      const Scalar h = t_next - t;
+      Method::advance(system, t, x, h, k, x_new);
+      evaluations += Method::stages - 1;
+      if (!finite_state(x_new) || !inside_domain(system, x_new)) {
+        finish(all_finite(x_new) ? IntegrationStatus::domain_left
+                                 : IntegrationStatus::non_finite_state,
+               t_next);
+        return;
+      }
+
+      // F at the new point: the next step's first stage (free for FSAL tableaus) and the end
+      // derivative of the Hermite interpolant. The last step needs it only for dense output
+      // and events.
+      const bool need_derivative = step < steps_needing_derivative;
+      if (need_derivative) {
+        if constexpr (Method::fsal) {
+          copy_state(f_new, k[Method::stages - 1]);
+        } else {
+          copy_state(f_new, system(t_next, x_new));
+          ++evaluations;
+        }
+        if (!finite_state(f_new)) {
+          ++accepted;
+          t = t_next;
+          x = x_new;
+          finish(IntegrationStatus::non_finite_state, t_next);
+          return;
+        }
+      }
+      ++accepted;
+
+      if constexpr (has_events) {
+        auto state_at = [&](const Scalar& ts) -> State {
+          if (ts == t_next) return x_new;
+          return hermite_interpolate<State>((ts - t) / h, h, x, x_new, k[0], f_new);
+        };
+        const auto outcome = events.process(t, t_next, x_new, state_at, result.events);
+        if (outcome.kind != EventOutcome<State>::Kind::none) {
+          if (dense) output_times.record_within(outcome.t, result.trajectory, state_at);
+          t = outcome.t;
+          copy_state(x, outcome.x);
+          if (options.record_steps) result.trajectory.push_back(t, x);
+          if (outcome.kind == EventOutcome<State>::Kind::stop) {
+            finish(IntegrationStatus::stopped_by_event, t);
+            return;
+          }
+          if (!notify(observer, t, x)) {
+            finish(IntegrationStatus::stopped_by_observer, t);
+            return;
+          }
+          // The state changed at the event: F afresh there, then on to the same grid point.
+          copy_state(k[0], system(t, x));
+          ++evaluations;
+          if (!finite_state(k[0])) {
+            finish(IntegrationStatus::non_finite_state, t);
+            return;
+          }
+          --step;
+          continue;
+        }
+      }
+
+      if constexpr (!unobserved) {
+        if (dense) {
+          output_times.record_within(t_next, result.trajectory, [&](const Scalar& ts) {
+            return hermite_interpolate<State>((ts - t) / h, h, x, x_new, k[0], f_new);
+          });
+        }
+      }
+      copy_state(x, x_new);
+      t = t_next;
+      if constexpr (!unobserved) {
+        if (options.record_steps) result.trajectory.push_back(t_next, x);
+        if (!notify(observer, t_next, x)) {
+          finish(IntegrationStatus::stopped_by_observer, t_next);
+          return;
+        }
+        if (need_derivative) copy_state(k[0], f_new);
+      }
     }
-    const Scalar h = t_next - t;
-    Method::advance(system, t, x, h, k, x_new);
-    evaluations += Method::stages - 1;
-    if (!finite_state(x_new) || !inside_domain(system, x_new)) {
-      finish(
-          all_finite(x_new) ? IntegrationStatus::domain_left : IntegrationStatus::non_finite_state,
-          t_next);
+    if (limit < steps) {
+      finish(IntegrationStatus::step_limit_reached, t);
+      return;
+    }
+    finish(IntegrationStatus::success, t);
+    finish_events(result, events);
+  };
+
+  if constexpr (!has_events && std::is_same_v<std::remove_cv_t<Observer>, NoObserver>) {
+    if (!dense && !options.record_steps) {
+      run(std::true_type{});
       return result;
     }
-
-    // F at the new point: the next step's first stage (free for FSAL tableaus) and the end
-    // derivative of the Hermite interpolant. The last step needs it only for dense output
-    // and events.
-    const bool need_derivative = step < steps_needing_derivative;
-    if (need_derivative) {
-      if constexpr (Method::fsal) {
-        copy_state(f_new, k[Method::stages - 1]);
-      } else {
-        copy_state(f_new, system(t_next, x_new));
-        ++evaluations;
-      }
-      if (!finite_state(f_new)) {
-        ++accepted;
-        t = t_next;
-        x = x_new;
-        finish(IntegrationStatus::non_finite_state, t_next);
-        return result;
-      }
-    }
-    ++accepted;
-
-    if constexpr (has_events) {
-      auto state_at = [&](const Scalar& ts) -> State {
-        if (ts == t_next) return x_new;
-        return hermite_interpolate<State>((ts - t) / h, h, x, x_new, k[0], f_new);
-      };
-      const auto outcome = events.process(t, t_next, x_new, state_at, result.events);
-      if (outcome.kind != EventOutcome<State>::Kind::none) {
-        if (dense) output_times.record_within(outcome.t, result.trajectory, state_at);
-        t = outcome.t;
-        copy_state(x, outcome.x);
-        if (options.record_steps) result.trajectory.push_back(t, x);
-        if (outcome.kind == EventOutcome<State>::Kind::stop) {
-          finish(IntegrationStatus::stopped_by_event, t);
-          return result;
-        }
-        if (!notify(observer, t, x)) {
-          finish(IntegrationStatus::stopped_by_observer, t);
-          return result;
-        }
-        // The state changed at the event: F afresh there, then on to the same grid point.
-        copy_state(k[0], system(t, x));
-        ++evaluations;
-        if (!finite_state(k[0])) {
-          finish(IntegrationStatus::non_finite_state, t);
-          return result;
-        }
-        --step;
-        continue;
-      }
-    }
-
-    if (dense) {
-      output_times.record_within(t_next, result.trajectory, [&](const Scalar& ts) {
-        return hermite_interpolate<State>((ts - t) / h, h, x, x_new, k[0], f_new);
-      });
-    }
-    copy_state(x, x_new);
-    t = t_next;
-    if (options.record_steps) result.trajectory.push_back(t_next, x);
-    if (!notify(observer, t_next, x)) {
-      finish(IntegrationStatus::stopped_by_observer, t_next);
-      return result;
-    }
-    if (need_derivative) copy_state(k[0], f_new);
   }
-  if (limit < steps) {
-    finish(IntegrationStatus::step_limit_reached, t);
-    return result;
-  }
-  finish(IntegrationStatus::success, t);
-  finish_events(result, events);
+  run(std::false_type{});
   return result;
 }
 

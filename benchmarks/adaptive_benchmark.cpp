@@ -14,9 +14,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include <boost/math/special_functions/ellint_1.hpp>
-#include <boost/math/special_functions/jacobi_elliptic.hpp>
-
+#include "adaptive_support.hpp"
 #include "benchmark_support.hpp"
 
 #if NLDYN_BENCH_HAVE_ODEINT
@@ -27,22 +25,9 @@
 #endif
 
 namespace {
-constexpr double kT1 = 1000.0;
+constexpr double kT1 = nldyn::bench::kAdaptiveT1;
 
-/// The exact pendulum state at time t (a = 1, b = 0, released at rest from theta0).
-std::array<double, 2> exact_pendulum(double t) {
-  const double k = std::sin(nldyn::bench::kPendulumTheta0 / 2.0);
-  const double quarter_period = boost::math::ellint_1(k);
-  // sn and cn have period 4K: reducing the argument first keeps Boost's argument reduction
-  // (and its accuracy) out of the comparison. fmod is exact.
-  const double u = std::fmod(quarter_period - t, 4.0 * quarter_period);
-  double cn = 0.0;
-  double dn = 0.0;
-  const double sn = boost::math::jacobi_elliptic(k, u, &cn, &dn);
-  return {2.0 * std::asin(k * sn), -2.0 * k * cn};
-}
-
-const std::array<double, 2> kExactFinal = exact_pendulum(kT1);
+const std::array<double, 2> kExactFinal = nldyn::bench::exact_pendulum(kT1);
 
 double tolerance_of(const benchmark::State& state) {
   return std::pow(10.0, -static_cast<double>(state.range(0)) / 2.0);
@@ -90,42 +75,23 @@ BENCHMARK_TEMPLATE(BM_Adaptive_nldyn, nldyn::DormandPrince853)->NLDYN_TOLERANCES
 #if NLDYN_BENCH_HAVE_ODEINT
 using OdeintState = std::array<double, 2>;
 
-/// The plain pendulum in odeint's signature, counting its evaluations.
-struct CountingPendulum {
-  std::int64_t* evaluations;
-  nldyn::bench::PlainPendulum rhs;
-  void operator()(const OdeintState& x, OdeintState& dxdt, double) const {
-    ++*evaluations;
-    rhs(x.data(), dxdt.data());
-  }
-};
-
-// The loop of odeint's integrate_adaptive (clamp the last step onto t1, retry rejected
-// steps), written out to count rejections; odeint's default controller and initial step 0.01.
+// odeint's default controller and initial step 0.01.
 template <class ErrorStepper>
 void BM_Adaptive_odeint(benchmark::State& state) {
   namespace odeint = boost::numeric::odeint;
   const double tolerance = tolerance_of(state);
-  std::int64_t evaluations = 0, accepted = 0, rejected = 0;
+  std::int64_t evaluations = 0;
+  nldyn::bench::OdeintSteps steps;
   OdeintState x{};
   for (auto _ : state) {
-    evaluations = accepted = rejected = 0;
+    evaluations = 0;
     auto stepper = odeint::make_controlled<ErrorStepper>(tolerance, tolerance);
-    const CountingPendulum system{&evaluations, nldyn::bench::plain_pendulum()};
+    const nldyn::bench::CountingPendulum system{&evaluations, nldyn::bench::plain_pendulum()};
     x = nldyn::bench::pendulum_x0();
-    double t = 0.0;
-    double dt = 0.01;
-    while (t < kT1) {
-      if (t + dt > kT1) dt = kT1 - t;
-      if (stepper.try_step(system, x, t, dt) == odeint::success) {
-        ++accepted;
-      } else {
-        ++rejected;
-      }
-    }
+    steps = nldyn::bench::odeint_adaptive_loop(stepper, system, x, kT1, 0.01);
     benchmark::DoNotOptimize(x);
   }
-  report(state, tolerance, x[0], x[1], evaluations, accepted, rejected);
+  report(state, tolerance, x[0], x[1], evaluations, steps.accepted, steps.rejected);
 }
 
 using OdeintDopri5 = boost::numeric::odeint::runge_kutta_dopri5<OdeintState>;

@@ -25,12 +25,11 @@
 #include <cstring>
 #include <vector>
 
-#include <boost/math/special_functions/ellint_1.hpp>
-#include <boost/math/special_functions/jacobi_elliptic.hpp>
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/generation.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
 
+#include "adaptive_support.hpp"
 #include "nldyn/core/closed_system.hpp"
 #include "nldyn/integrators/explicit_runge_kutta.hpp"
 #include "nldyn/integrators/integrate.hpp"
@@ -40,17 +39,12 @@
 
 namespace {
 
-constexpr double kTheta0 = 2.5;
-constexpr double kPendulumT1 = 1000.0;
+constexpr double kTheta0 = nldyn::bench::kPendulumTheta0;
+constexpr double kPendulumT1 = nldyn::bench::kAdaptiveT1;
 
 nldyn::Pendulum<>::State exact_pendulum(double t) {
-  const double k = std::sin(kTheta0 / 2.0);
-  const double quarter_period = boost::math::ellint_1(k);
-  const double u = std::fmod(quarter_period - t, 4.0 * quarter_period);
-  double cn = 0.0;
-  double dn = 0.0;
-  const double sn = boost::math::jacobi_elliptic(k, u, &cn, &dn);
-  return {2.0 * std::asin(k * sn), -2.0 * k * cn};
+  const auto exact = nldyn::bench::exact_pendulum(t);
+  return {exact[0], exact[1]};
 }
 
 double tolerance_of(int half_decades) { return std::pow(10.0, -half_decades / 2.0); }
@@ -77,37 +71,17 @@ Run run(const System& system, const State& x0, double t1, const State& reference
 
 // ---- dp5-grid --------------------------------------------------------------------------
 
-struct PlainPendulum {
-  std::int64_t* evaluations;
-  void operator()(const std::array<double, 2>& x, std::array<double, 2>& dxdt, double) const {
-    ++*evaluations;
-    dxdt[0] = x[1];
-    dxdt[1] = -std::sin(x[0]);
-  }
-};
-
-// odeint's integrate_adaptive loop, as in adaptive_benchmark.cpp.
+// odeint's controlled dopri5 as the adaptive benchmark runs it.
 Run odeint_dopri5(double tolerance, const nldyn::Pendulum<>::State& reference) {
   namespace odeint = boost::numeric::odeint;
   std::int64_t evaluations = 0;
-  std::int64_t accepted = 0;
-  std::int64_t rejected = 0;
   auto stepper = odeint::make_controlled<odeint::runge_kutta_dopri5<std::array<double, 2>>>(
       tolerance, tolerance);
-  const PlainPendulum system{&evaluations};
-  std::array<double, 2> x{kTheta0, 0.0};
-  double t = 0.0;
-  double dt = 0.01;
-  while (t < kPendulumT1) {
-    if (t + dt > kPendulumT1) dt = kPendulumT1 - t;
-    if (stepper.try_step(system, x, t, dt) == odeint::success) {
-      ++accepted;
-    } else {
-      ++rejected;
-    }
-  }
+  const nldyn::bench::CountingPendulum system{&evaluations, nldyn::bench::PlainPendulum{}};
+  std::array<double, 2> x = nldyn::bench::pendulum_x0();
+  const auto steps = nldyn::bench::odeint_adaptive_loop(stepper, system, x, kPendulumT1, 0.01);
   const double error = std::max(std::abs(x[0] - reference(0)), std::abs(x[1] - reference(1)));
-  return {static_cast<double>(evaluations), error, accepted, rejected};
+  return {static_cast<double>(evaluations), error, steps.accepted, steps.rejected};
 }
 
 int dp5_grid(bool quick) {

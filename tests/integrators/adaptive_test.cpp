@@ -49,10 +49,22 @@ typename Method::template Stages<Vector2> one_step(const System& system, double 
   return k;
 }
 
+/// How far above p + 1 the slope of a local error O(h^(p+1)) may be on the test problem at
+/// the step sizes used. Verner's pairs are built with small leading error coefficients (the
+/// order-10 conditions of 9(8)'s weights hold to 2e-6): on the pendulum the next term
+/// dominates at every step size above roundoff, so the slope is one order higher (10.9 for
+/// the step and 9.4 for the interpolant at h = 0.6; in long double 11.0 and 9.5 down to
+/// h = 0.1). For the other methods the leading term dominates: no excess.
+template <class Method>
+constexpr double pre_asymptotic_excess() {
+  return Method::order >= 9 ? 1.0 : 0.0;
+}
+
 }  // namespace
 
-#define NLDYN_ADAPTIVE_METHODS \
-  nldyn::BogackiShampine32, nldyn::DormandPrince54, nldyn::Tsitouras54, nldyn::DormandPrince853
+#define NLDYN_ADAPTIVE_METHODS                                                                   \
+  nldyn::BogackiShampine32, nldyn::DormandPrince54, nldyn::Tsitouras54, nldyn::DormandPrince853, \
+      nldyn::Verner98
 
 TEMPLATE_TEST_CASE("Adaptive: the error estimate has its order under step halving",
                    "[integrators][adaptive]", NLDYN_ADAPTIVE_METHODS, HeunEuler) {
@@ -84,8 +96,13 @@ TEMPLATE_TEST_CASE("Adaptive: the local error has the method's order", "[integra
     one_step<Method>(pendulum, 0.4, x, h, x_new);
     return (x_new - pendulum.exact(0.4 + h)).norm();
   };
-  const double h = Method::order >= 8 ? 0.3 : Method::order >= 5 ? 0.1 : 0.05;
-  CHECK_THAT(std::log2(local_error(h) / local_error(h / 2)), WithinAbs(Method::order + 1, 0.3));
+  const double h = Method::order >= 9   ? 0.6
+                   : Method::order >= 8 ? 0.3
+                   : Method::order >= 5 ? 0.1
+                                        : 0.05;
+  const double observed = std::log2(local_error(h) / local_error(h / 2));
+  CHECK(observed >= Method::order + 1 - 0.3);
+  CHECK(observed <= Method::order + 1 + pre_asymptotic_excess<Method>() + 0.3);
 }
 
 TEMPLATE_TEST_CASE("Adaptive: dense output has the interpolant's order inside a step",
@@ -106,9 +123,10 @@ TEMPLATE_TEST_CASE("Adaptive: dense output has the interpolant's order inside a 
     }
     return worst;
   };
-  const double h = Method::dense_output_order >= 7 ? 0.4 : 0.1;
-  CHECK_THAT(std::log2(interior_error(h) / interior_error(h / 2)),
-             WithinAbs(Method::dense_output_order + 1, 0.35));
+  const double h = Method::order >= 9 ? 0.6 : Method::dense_output_order >= 7 ? 0.4 : 0.1;
+  const double observed = std::log2(interior_error(h) / interior_error(h / 2));
+  CHECK(observed >= Method::dense_output_order + 1 - 0.35);
+  CHECK(observed <= Method::dense_output_order + 1 + pre_asymptotic_excess<Method>() + 0.35);
 }
 
 TEMPLATE_TEST_CASE("Adaptive: the global error follows the tolerance", "[integrators][adaptive]",
@@ -200,6 +218,15 @@ TEST_CASE("Adaptive: statistics are exact counts", "[integrators][adaptive]") {
     CHECK(r.statistics.rhs_evaluations == calls);
     CHECK(r.statistics.rhs_evaluations ==
           12 * (r.statistics.accepted_steps + r.statistics.rejected_steps) + 2 + 3);
+  }
+  SECTION("Verner 9(8): 16 per step, and 4 more per step that holds a t_eval sample") {
+    auto options = tolerance(1e-10);
+    options.t_eval = {12.5, 25.0};
+    const auto r =
+        nldyn::integrate(nldyn::Verner98{}, counted, pendulum.initial(), 0.0, 50.0, options);
+    CHECK(r.statistics.rhs_evaluations == calls);
+    CHECK(r.statistics.rhs_evaluations ==
+          16 * (r.statistics.accepted_steps + r.statistics.rejected_steps) + 2 + 2 * 4);
   }
   SECTION("a non-FSAL pair evaluates F at each accepted point") {
     const auto r =

@@ -5,10 +5,12 @@
 #include <nldyn/integrators/tableaus/dormand_prince853.hpp>
 #include <nldyn/integrators/tableaus/fixed_step.hpp>
 #include <nldyn/integrators/tableaus/tsitouras54.hpp>
+#include <nldyn/integrators/tableaus/verner98.hpp>
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <type_traits>
 #include <vector>
@@ -78,14 +80,14 @@ std::vector<RootedTree> rooted_trees(int max_order) {
   return trees;
 }
 
-const std::vector<RootedTree>& trees_up_to_order_9() {
-  static const std::vector<RootedTree> trees = rooted_trees(9);
+const std::vector<RootedTree>& trees_up_to_order_10() {
+  static const std::vector<RootedTree> trees = rooted_trees(10);
   return trees;
 }
 
 /// Per-stage elementary weights Phi_i(t) = prod over subtrees u of (A Phi(u))_i.
 std::vector<Vector> stage_weights(const Matrix& a) {
-  const auto& trees = trees_up_to_order_9();
+  const auto& trees = trees_up_to_order_10();
   std::vector<Vector> phi;
   phi.reserve(trees.size());
   for (const auto& tree : trees) {
@@ -101,7 +103,7 @@ std::vector<Vector> stage_weights(const Matrix& a) {
 
 /// Largest |w . Phi(t) - theta^|t| / gamma(t)| over the trees of exactly `order` vertices.
 Real worst_residual(const Vector& w, const std::vector<Vector>& phi, int order, Real theta = 1) {
-  const auto& trees = trees_up_to_order_9();
+  const auto& trees = trees_up_to_order_10();
   Real worst = 0;
   for (std::size_t t = 0; t < trees.size(); ++t) {
     if (trees[t].order != order) continue;
@@ -196,11 +198,11 @@ void check_structure() {
 
 }  // namespace
 
-TEST_CASE("Rooted trees: counts and densities up to order 9", "[integrators][tableaus]") {
-  const auto& trees = trees_up_to_order_9();
-  // OEIS A000081: 1, 1, 2, 4, 9, 20, 48, 115, 286 rooted trees with 1..9 vertices.
-  const std::vector<int> expected{1, 1, 2, 4, 9, 20, 48, 115, 286};
-  for (int order = 1; order <= 9; ++order) {
+TEST_CASE("Rooted trees: counts and densities up to order 10", "[integrators][tableaus]") {
+  const auto& trees = trees_up_to_order_10();
+  // OEIS A000081: 1, 1, 2, 4, 9, 20, 48, 115, 286, 719 rooted trees with 1..10 vertices.
+  const std::vector<int> expected{1, 1, 2, 4, 9, 20, 48, 115, 286, 719};
+  for (int order = 1; order <= 10; ++order) {
     INFO("order " << order);
     const auto count = std::count_if(trees.begin(), trees.end(),
                                      [&](const RootedTree& t) { return t.order == order; });
@@ -222,7 +224,7 @@ TEMPLATE_TEST_CASE("Tableaus: structure and Butcher order conditions", "[integra
                    nldyn::tableaus::Ralston3, nldyn::tableaus::ClassicRungeKutta4,
                    nldyn::tableaus::ThreeEighthsRule, nldyn::tableaus::BogackiShampine32,
                    nldyn::tableaus::DormandPrince54, nldyn::tableaus::Tsitouras54,
-                   nldyn::tableaus::DormandPrince853) {
+                   nldyn::tableaus::DormandPrince853, nldyn::tableaus::Verner98) {
   using Tableau = TestType;
   INFO(Tableau::name);
   check_structure<Tableau>();
@@ -268,7 +270,7 @@ TEST_CASE("DOP853: the 3rd-order estimator b - e3 is a third-order method",
 TEMPLATE_TEST_CASE("Tableaus: dense output is continuous, C1 and of its stated order",
                    "[integrators][tableaus]", nldyn::tableaus::BogackiShampine32,
                    nldyn::tableaus::DormandPrince54, nldyn::tableaus::Tsitouras54,
-                   nldyn::tableaus::DormandPrince853) {
+                   nldyn::tableaus::DormandPrince853, nldyn::tableaus::Verner98) {
   using Tableau = TestType;
   INFO(Tableau::name);
   static_assert(HasDenseOutput<Tableau>::value);
@@ -294,10 +296,19 @@ TEMPLATE_TEST_CASE("Tableaus: dense output is continuous, C1 and of its stated o
   const Vector slope_end = dense_weights<Tableau>(1, true);
   for (int j = 0; j < Tableau::dense_stages; ++j) {
     INFO("stage " << j);
+    // b_j'(1) = sum_q (q + 1) dense[j][q] cancels terms of up to 1e5 for Verner 9(8) (its
+    // coefficients reach 1.3e4), where one long double ulp is 1e-14: the bound is 16 ulps
+    // of the sum of the terms' magnitudes, and never tighter than `tolerance`.
+    Real slope_terms = 0;
+    for (int q = 0; q < Tableau::dense_degree; ++q) {
+      slope_terms += static_cast<Real>(q + 1) * std::abs(Tableau::dense[j][q]);
+    }
+    const Real slope_tolerance =
+        std::max(tolerance, 16 * std::numeric_limits<Real>::epsilon() * slope_terms);
     const Real b_j = j < s ? Tableau::b[j] : 0;
     CHECK(std::abs(at_end(j) - b_j) <= tolerance);
     CHECK(std::abs(slope_start(j) - (j == 0 ? 1 : 0)) <= tolerance);
-    CHECK(std::abs(slope_end(j) - (j == s - 1 ? 1 : 0)) <= tolerance);
+    CHECK(std::abs(slope_end(j) - (j == s - 1 ? 1 : 0)) <= slope_tolerance);
   }
 
   const auto phi = stage_weights(a_dense);

@@ -25,6 +25,7 @@
 #include "nldyn/integrators/tableaus/dormand_prince853.hpp"
 #include "nldyn/integrators/tableaus/fixed_step.hpp"
 #include "nldyn/integrators/tableaus/tsitouras54.hpp"
+#include "nldyn/integrators/tableaus/verner98.hpp"
 
 namespace nldyn {
 
@@ -337,5 +338,8 @@ using DormandPrince54 = ExplicitRungeKutta<tableaus::DormandPrince54>;
 using Tsitouras54 = ExplicitRungeKutta<tableaus::Tsitouras54>;
 /// Hairer's DOP853, 8th order with 7th-order dense output (adaptive; tight tolerances).
 using DormandPrince853 = ExplicitRungeKutta<tableaus::DormandPrince853>;
+/// Verner's 9(8) pair with 8th-order dense output (adaptive; the tightest tolerances, where
+/// it needs fewer evaluations than DOP853 for the same error).
+using Verner98 = ExplicitRungeKutta<tableaus::Verner98>;
 
 }  // namespace nldyn

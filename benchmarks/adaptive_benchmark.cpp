@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Adaptive work-precision: the frictionless pendulum from theta0 = 2.5 at rest over
-// t in [0, 1000] (about 100 periods) with rtol = atol = 10^-3, 10^-3.5, ..., 10^-13 (half
-// decades, so that the work-precision curves are sampled finely enough to compare the time
-// each library needs for an error level; the benchmark argument is 2 * decades), for every nldyn
-// adaptive method and for Boost.Odeint's controlled runge_kutta_dopri5 and
+// t in [0, 1000] (about 100 periods) with rtol = atol = 10^-3, 10^-3.25, ..., 10^-13 (quarter
+// decades; the benchmark argument is 4 * decades), for every nldyn adaptive method and for
+// Boost.Odeint's controlled runge_kutta_dopri5 and
 // runge_kutta_fehlberg78. Counters: right-hand-side evaluations, accepted and rejected steps,
 // and the achieved error at t = 1000 (max over both components) against the exact solution
 //     theta(t) = 2 asin(k sn(K - t, k)),  theta'(t) = -2 k cn(K - t, k),  k = sin(theta0 / 2),
@@ -30,7 +29,7 @@ constexpr double kT1 = nldyn::bench::kAdaptiveT1;
 const std::array<double, 2> kExactFinal = nldyn::bench::exact_pendulum(kT1);
 
 double tolerance_of(const benchmark::State& state) {
-  return std::pow(10.0, -static_cast<double>(state.range(0)) / 2.0);
+  return std::pow(10.0, -static_cast<double>(state.range(0)) / 4.0);
 }
 
 void report(benchmark::State& state, double tolerance, double theta, double omega, std::int64_t rhs,
@@ -64,7 +63,11 @@ void BM_Adaptive_nldyn(benchmark::State& state) {
          s.rejected_steps);
 }
 
-#define NLDYN_TOLERANCES DenseRange(6, 26, 1)->Unit(benchmark::kMicrosecond)
+// Quarter decades: the time each library needs for an error level is read off the fastest
+// run that reaches it, and at 100 periods the error is mostly phase, not monotone in the
+// tolerance. With half decades, a run that missed a level by 36% left one that cost 19% more
+// as the best for it (BENCHMARKS.md).
+#define NLDYN_TOLERANCES DenseRange(12, 52, 1)->Unit(benchmark::kMicrosecond)
 BENCHMARK_TEMPLATE(BM_Adaptive_nldyn, nldyn::BogackiShampine32)->NLDYN_TOLERANCES;
 BENCHMARK_TEMPLATE(BM_Adaptive_nldyn, nldyn::DormandPrince54)->NLDYN_TOLERANCES;
 BENCHMARK_TEMPLATE(BM_Adaptive_nldyn, nldyn::Tsitouras54)->NLDYN_TOLERANCES;

@@ -133,9 +133,9 @@ def adaptive(runs):
     if not table:
         return
     print("## Adaptive work-precision, pendulum theta0 = 2.5, t in [0, 1000]\n")
-    # The benchmark argument is twice the number of decades: tol = 10^(-argument / 2).
+    # The benchmark argument is four times the number of decades: tol = 10^(-argument / 4).
     def tol_name(argument):
-        return f"1e-{argument // 2}" if argument % 2 == 0 else f"10^-{argument / 2:g}"
+        return f"1e-{argument // 4}" if argument % 4 == 0 else f"10^-{argument / 4:g}"
 
     print("| method | tol | RHS evals | accepted | rejected | error at t=1000 | time (us) |")
     print("|---|---|---|---|---|---|---|")
@@ -153,7 +153,7 @@ def adaptive(runs):
         print("|---|---|---|---|")
         worst = {"rhs": 0.0, "error": 0.0, "time": 0.0}
         # At the decades 1e-3 ... 1e-13, the tolerances issue 8 states the target at.
-        for exponent in sorted(e for e in set(dp) & set(od) if e % 2 == 0):
+        for exponent in sorted(e for e in set(dp) & set(od) if e % 4 == 0):
             a, b = dp[exponent], od[exponent]
             rhs = a["rhs_evaluations"] / b["rhs_evaluations"]
             err = a["error"] / b["error"] if b["error"] > 0 else float("nan")

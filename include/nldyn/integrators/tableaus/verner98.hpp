@@ -11,8 +11,9 @@ namespace nldyn::tableaus {
 /// evaluation (the "most efficient" pair IIa of order 9(8)).
 ///
 /// J. H. Verner, "Numerically optimal Runge-Kutta pairs with interpolants", Numerical
-/// Algorithms 53 (2010) 383-396. The coefficients are Verner's 40-digit floating-point
-/// values (the table he distributes with the paper), rounded to 25 significant digits.
+/// Algorithms 53 (2010) 383-396. The coefficients are the 40-digit floating-point values of
+/// Verner's published table RKV98.IIa.Efficient.000000349.081209 (16 stages of the pair and
+/// 5 of the interpolant), rounded to 25 significant digits.
 ///
 /// - order 9 (weights b), 16 stages per step. Stage 15 (c = 1) enters only the error
 ///   estimate. Written as a 17-stage FSAL tableau whose last row of a equals b (b_16 = 0,

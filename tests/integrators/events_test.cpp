@@ -27,12 +27,14 @@ auto angle = [](double, const Vector2& x) { return x(0); };
 
 }  // namespace
 
-TEST_CASE("Events: the pendulum's quarter period matches K(k)", "[integrators][events]") {
+TEMPLATE_TEST_CASE("Events: the pendulum's quarter period matches K(k)", "[integrators][events]",
+                   nldyn::DormandPrince853, nldyn::Verner98) {
+  // The zero is located on each method's own interpolant (orders 7 and 8).
   const auto system = nldyn::unforced(nldyn::Pendulum<>{});
   for (double theta0 : {0.2, 1.0, 2.0, 2.8, 3.1}) {
-    INFO("theta0 = " << theta0);
+    INFO(TestType::name << ", theta0 = " << theta0);
     const auto result = nldyn::integrate(
-        nldyn::DormandPrince853{}, system, Vector2(theta0, 0.0), 0.0, 100.0, tolerance(1e-12),
+        TestType{}, system, Vector2(theta0, 0.0), 0.0, 100.0, tolerance(1e-12),
         nldyn::events(nldyn::terminal_event(angle, nldyn::EventDirection::falling)));
     REQUIRE(result.status == nldyn::IntegrationStatus::stopped_by_event);
     REQUIRE(result.events.size() == 1);

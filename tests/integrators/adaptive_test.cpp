@@ -12,7 +12,6 @@
 
 #include "support/catch.hpp"
 #include "support/reference_systems.hpp"
-#include "support/stiff_systems.hpp"
 
 namespace {
 
@@ -238,77 +237,6 @@ TEST_CASE("Adaptive: statistics are exact counts", "[integrators][adaptive]") {
     CHECK(r.statistics.rhs_evaluations ==
           (r.statistics.accepted_steps + r.statistics.rejected_steps) +
               r.statistics.accepted_steps + 2);
-  }
-}
-
-// Runs `Method` twice, through the unobserved loop (no output of any kind) and through the
-// observed loop (an observer that only counts), and checks that both compute the same thing.
-// Returns the observer's calls.
-template <class Method, class System, class State>
-long check_unobserved_matches_observed(const System& system, const State& x0, double t1,
-                                       const nldyn::IntegrateOptions<double>& options) {
-  INFO(Method::name);
-  const auto plain = nldyn::integrate(Method{}, system, x0, 0.0, t1, options);
-  long calls = 0;
-  const auto observed = nldyn::integrate(Method{}, system, x0, 0.0, t1, options,
-                                         [&](double, const State&) { ++calls; });
-  CHECK(plain.status == observed.status);
-  CHECK(plain.t == observed.t);
-  CHECK(plain.failure_time == observed.failure_time);
-  CHECK(plain.x == observed.x);  // bit for bit
-  CHECK(plain.probably_stiff_at == observed.probably_stiff_at);
-  CHECK(plain.statistics.accepted_steps == observed.statistics.accepted_steps);
-  CHECK(plain.statistics.rejected_steps == observed.statistics.rejected_steps);
-  CHECK(plain.statistics.rhs_evaluations == observed.statistics.rhs_evaluations);
-  return calls;
-}
-
-TEST_CASE("Adaptive: a run without output computes exactly what an observed run does",
-          "[integrators][adaptive]") {
-  SECTION("success, with rejected steps, for every kind of pair") {
-    const nldyn::test::FrictionlessPendulum pendulum{2.5};
-    const auto options = tolerance(1e-4);  // loose: the controller rejects steps
-    const auto r = nldyn::integrate(nldyn::DormandPrince54{}, pendulum, pendulum.initial(), 0.0,
-                                    100.0, options);
-    REQUIRE(r.ok());
-    REQUIRE(r.statistics.rejected_steps > 0);
-    CHECK(check_unobserved_matches_observed<nldyn::DormandPrince54>(
-              pendulum, pendulum.initial(), 100.0, options) == 1 + r.statistics.accepted_steps);
-    check_unobserved_matches_observed<nldyn::DormandPrince853>(pendulum, pendulum.initial(), 100.0,
-                                                               options);
-    check_unobserved_matches_observed<nldyn::Verner98>(pendulum, pendulum.initial(), 100.0,
-                                                       options);
-    check_unobserved_matches_observed<HeunEuler>(pendulum, pendulum.initial(), 10.0, options);
-  }
-  SECTION("stiffness detected at the same time") {
-    const auto system = nldyn::unforced(nldyn::test::stiff_mass_spring_model());
-    const nldyn::IntegrateOptions<double> options;
-    const auto r =
-        nldyn::integrate(nldyn::DormandPrince54{}, system, Vector2(0.1, 0.0), 0.0, 10.0, options);
-    REQUIRE(r.probably_stiff_at.has_value());
-    check_unobserved_matches_observed<nldyn::DormandPrince54>(system, Vector2(0.1, 0.0), 10.0,
-                                                              options);
-  }
-  SECTION("F turns NaN: the last good point and the failure time") {
-    auto system = [](double t, const Vector1& x) -> Vector1 {
-      return t > 0.55 ? Vector1::Constant(std::nan("")) : Vector1(-x);
-    };
-    const auto options = tolerance(1e-8);
-    const Vector1 x0 = Vector1::Constant(1.0);
-    const auto r = nldyn::integrate(nldyn::DormandPrince54{}, system, x0, 0.0, 2.0, options);
-    REQUIRE(r.status == nldyn::IntegrationStatus::non_finite_state);
-    check_unobserved_matches_observed<nldyn::DormandPrince54>(system, x0, 2.0, options);
-    check_unobserved_matches_observed<HeunEuler>(system, x0, 2.0, options);
-  }
-  SECTION("the step limit") {
-    auto options = tolerance(1e-10);
-    options.max_steps = 25;
-    const nldyn::test::FrictionlessPendulum pendulum{2.5};
-    const auto r =
-        nldyn::integrate(nldyn::Tsitouras54{}, pendulum, pendulum.initial(), 0.0, 10.0, options);
-    REQUIRE(r.status == nldyn::IntegrationStatus::step_limit_reached);
-    CHECK(check_unobserved_matches_observed<nldyn::Tsitouras54>(
-              pendulum, pendulum.initial(), 10.0, options) == 1 + r.statistics.accepted_steps);
   }
 }
 

@@ -72,6 +72,7 @@ BENCHMARK_TEMPLATE(BM_Adaptive_nldyn, nldyn::BogackiShampine32)->NLDYN_TOLERANCE
 BENCHMARK_TEMPLATE(BM_Adaptive_nldyn, nldyn::DormandPrince54)->NLDYN_TOLERANCES;
 BENCHMARK_TEMPLATE(BM_Adaptive_nldyn, nldyn::Tsitouras54)->NLDYN_TOLERANCES;
 BENCHMARK_TEMPLATE(BM_Adaptive_nldyn, nldyn::DormandPrince853)->NLDYN_TOLERANCES;
+BENCHMARK_TEMPLATE(BM_Adaptive_nldyn, nldyn::Verner76)->NLDYN_TOLERANCES;
 BENCHMARK_TEMPLATE(BM_Adaptive_nldyn, nldyn::Verner98)->NLDYN_TOLERANCES;
 
 // ---- Boost.Odeint --------------------------------------------------------------------------

@@ -88,6 +88,7 @@ BENCHMARK_TEMPLATE(BM_Allocations, nldyn::BogackiShampine32);
 BENCHMARK_TEMPLATE(BM_Allocations, nldyn::DormandPrince54);
 BENCHMARK_TEMPLATE(BM_Allocations, nldyn::Tsitouras54);
 BENCHMARK_TEMPLATE(BM_Allocations, nldyn::DormandPrince853);
+BENCHMARK_TEMPLATE(BM_Allocations, nldyn::Verner76);
 BENCHMARK_TEMPLATE(BM_Allocations, nldyn::Verner98);
 BENCHMARK_TEMPLATE(BM_Allocations, nldyn::Rodas4);
 BENCHMARK_TEMPLATE(BM_Allocations, nldyn::BackwardEuler);

@@ -249,6 +249,7 @@ int pi_gain(bool quick) {
   pi_gain_for<nldyn::DormandPrince54>("DormandPrince54", betas, tightest);
   pi_gain_for<nldyn::Tsitouras54>("Tsitouras54", betas, tightest);
   pi_gain_for<nldyn::DormandPrince853>("DormandPrince853", betas, tightest);
+  pi_gain_for<nldyn::Verner76>("Verner76", betas, tightest);
   pi_gain_for<nldyn::Verner98>("Verner98", betas, tightest);
   return 0;
 }

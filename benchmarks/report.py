@@ -17,7 +17,9 @@ import sys
 
 def load(directory, program):
     path = os.path.join(directory, program + ".json")
-    if not os.path.exists(path):
+    # A program none of whose benchmarks matched run.sh's --filter leaves no file or an
+    # empty one: nothing to report for it.
+    if not os.path.exists(path) or os.path.getsize(path) == 0:
         return {}
     with open(path) as f:
         data = json.load(f)

@@ -175,7 +175,8 @@ int main(int argc, char** argv) {
   const auto dp5 = tolerance_sweep(nldyn::DormandPrince54{}, 1e-13);
   const auto tsit5 = tolerance_sweep(nldyn::Tsitouras54{}, 1e-13);
   const auto dop853 = tolerance_sweep(nldyn::DormandPrince853{}, 1e-13);
-  const auto verner = tolerance_sweep(nldyn::Verner98{}, 1e-13);
+  const auto verner76 = tolerance_sweep(nldyn::Verner76{}, 1e-13);
+  const auto verner98 = tolerance_sweep(nldyn::Verner98{}, 1e-13);
   const auto rodas4 = tolerance_sweep(nldyn::Rodas4{}, 1e-13);
   std::vector<WorkPrecisionPoint> rk4;
   for (int n = 250; n <= 64000; n *= 2) {
@@ -191,7 +192,8 @@ int main(int argc, char** argv) {
   write_points(work, nldyn::DormandPrince54::name, "adaptive", dp5);
   write_points(work, nldyn::Tsitouras54::name, "adaptive", tsit5);
   write_points(work, nldyn::DormandPrince853::name, "adaptive", dop853);
-  write_points(work, nldyn::Verner98::name, "adaptive", verner);
+  write_points(work, nldyn::Verner76::name, "adaptive", verner76);
+  write_points(work, nldyn::Verner98::name, "adaptive", verner98);
   write_points(work, nldyn::Rodas4::name, "adaptive", rodas4);
   write_points(work, nldyn::RungeKutta4::name, "fixed", rk4);
 
@@ -219,7 +221,8 @@ int main(int argc, char** argv) {
                                      std::make_pair(nldyn::DormandPrince54::name, &dp5),
                                      std::make_pair(nldyn::Tsitouras54::name, &tsit5),
                                      std::make_pair(nldyn::DormandPrince853::name, &dop853),
-                                     std::make_pair(nldyn::Verner98::name, &verner),
+                                     std::make_pair(nldyn::Verner76::name, &verner76),
+                                     std::make_pair(nldyn::Verner98::name, &verner98),
                                      std::make_pair(nldyn::Rodas4::name, &rodas4)}) {
     const auto* loose = at_tolerance(*points, 1e-6);
     const auto* tight = at_tolerance(*points, 1e-10);

@@ -205,7 +205,7 @@ def integrator_comparison(data, figures):
     rows = read(work)
     fig, ax = plt.subplots(figsize=(9, 5.4))
     methods = list(dict.fromkeys(r["method"] for r in rows))
-    markers = iter("osD^vP*")
+    markers = iter("osD^vP*Xh")
     for method in methods:
         part = [r for r in rows if r["method"] == method]
         evals, error = column(part, "rhs_evaluations"), column(part, "max_error")

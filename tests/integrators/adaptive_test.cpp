@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "support/catch.hpp"
@@ -51,20 +52,26 @@ typename Method::template Stages<Vector2> one_step(const System& system, double 
 
 /// How far above p + 1 the slope of a local error O(h^(p+1)) may be on the test problem at
 /// the step sizes used. Verner's pairs are built with small leading error coefficients (the
-/// order-10 conditions of 9(8)'s weights hold to 2e-6): on the pendulum the next term
-/// dominates at every step size above roundoff, so the slope is one order higher (10.9 for
-/// the step and 9.4 for the interpolant at h = 0.6; in long double 11.0 and 9.5 down to
-/// h = 0.1). For the other methods the leading term dominates: no excess.
+/// order-10 conditions of 9(8)'s weights hold to 2e-6, the order-8 conditions of 7(6)'s to
+/// 2e-5): on the pendulum the next term dominates at every step size above roundoff, so the
+/// slope is about one order higher. 9(8): 10.9 for the step and 9.4 for the interpolant at
+/// h = 0.6 (in long double 11.0 and 9.5 down to h = 0.1). 7(6): 9.1 for the step at h = 0.3
+/// and 8.2 for its interpolant at h = 0.4 (9.2-9.3 and 7.9-8.9 for h from 0.2 to 0.8). For
+/// the other methods the leading term dominates: no excess.
 template <class Method>
 constexpr double pre_asymptotic_excess() {
-  return Method::order >= 9 ? 1.0 : 0.0;
+  using Tableau = typename Method::tableau_type;
+  return std::is_same_v<Tableau, nldyn::tableaus::Verner76> ||
+                 std::is_same_v<Tableau, nldyn::tableaus::Verner98>
+             ? 1.0
+             : 0.0;
 }
 
 }  // namespace
 
 #define NLDYN_ADAPTIVE_METHODS                                                                   \
   nldyn::BogackiShampine32, nldyn::DormandPrince54, nldyn::Tsitouras54, nldyn::DormandPrince853, \
-      nldyn::Verner98
+      nldyn::Verner76, nldyn::Verner98
 
 TEMPLATE_TEST_CASE("Adaptive: the error estimate has its order under step halving",
                    "[integrators][adaptive]", NLDYN_ADAPTIVE_METHODS, HeunEuler) {
@@ -97,7 +104,7 @@ TEMPLATE_TEST_CASE("Adaptive: the local error has the method's order", "[integra
     return (x_new - pendulum.exact(0.4 + h)).norm();
   };
   const double h = Method::order >= 9   ? 0.6
-                   : Method::order >= 8 ? 0.3
+                   : Method::order >= 7 ? 0.3
                    : Method::order >= 5 ? 0.1
                                         : 0.05;
   const double observed = std::log2(local_error(h) / local_error(h / 2));
@@ -123,7 +130,7 @@ TEMPLATE_TEST_CASE("Adaptive: dense output has the interpolant's order inside a 
     }
     return worst;
   };
-  const double h = Method::order >= 9 ? 0.6 : Method::dense_output_order >= 7 ? 0.4 : 0.1;
+  const double h = Method::order >= 9 ? 0.6 : Method::order >= 7 ? 0.4 : 0.1;
   const double observed = std::log2(interior_error(h) / interior_error(h / 2));
   CHECK(observed >= Method::dense_output_order + 1 - 0.35);
   CHECK(observed <= Method::dense_output_order + 1 + pre_asymptotic_excess<Method>() + 0.35);
@@ -218,6 +225,15 @@ TEST_CASE("Adaptive: statistics are exact counts", "[integrators][adaptive]") {
     CHECK(r.statistics.rhs_evaluations == calls);
     CHECK(r.statistics.rhs_evaluations ==
           12 * (r.statistics.accepted_steps + r.statistics.rejected_steps) + 2 + 3);
+  }
+  SECTION("Verner 7(6): 10 per step, and 5 more per step that holds a t_eval sample") {
+    auto options = tolerance(1e-10);
+    options.t_eval = {12.5, 25.0};
+    const auto r =
+        nldyn::integrate(nldyn::Verner76{}, counted, pendulum.initial(), 0.0, 50.0, options);
+    CHECK(r.statistics.rhs_evaluations == calls);
+    CHECK(r.statistics.rhs_evaluations ==
+          10 * (r.statistics.accepted_steps + r.statistics.rejected_steps) + 2 + 2 * 5);
   }
   SECTION("Verner 9(8): 16 per step, and 4 more per step that holds a t_eval sample") {
     auto options = tolerance(1e-10);

@@ -28,7 +28,7 @@ auto angle = [](double, const Vector2& x) { return x(0); };
 }  // namespace
 
 TEMPLATE_TEST_CASE("Events: the pendulum's quarter period matches K(k)", "[integrators][events]",
-                   nldyn::DormandPrince853, nldyn::Verner98) {
+                   nldyn::DormandPrince853, nldyn::Verner76, nldyn::Verner98) {
   // The zero is located on each method's own interpolant (orders 7 and 8).
   const auto system = nldyn::unforced(nldyn::Pendulum<>{});
   for (double theta0 : {0.2, 1.0, 2.0, 2.8, 3.1}) {

@@ -29,7 +29,7 @@ TEMPLATE_TEST_CASE("No heap allocation in fixed-step integration", "[integrators
 
 TEMPLATE_TEST_CASE("No heap allocation in adaptive integration", "[integrators][allocation]",
                    nldyn::BogackiShampine32, nldyn::DormandPrince54, nldyn::Tsitouras54,
-                   nldyn::DormandPrince853, nldyn::Verner98) {
+                   nldyn::DormandPrince853, nldyn::Verner76, nldyn::Verner98) {
   nldyn::IntegrateOptions<double> options;
   options.rtol = 1e-8;
   options.atol = 1e-8;

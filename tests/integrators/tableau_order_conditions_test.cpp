@@ -5,6 +5,7 @@
 #include <nldyn/integrators/tableaus/dormand_prince853.hpp>
 #include <nldyn/integrators/tableaus/fixed_step.hpp>
 #include <nldyn/integrators/tableaus/tsitouras54.hpp>
+#include <nldyn/integrators/tableaus/verner76.hpp>
 #include <nldyn/integrators/tableaus/verner98.hpp>
 
 #include <Eigen/Core>
@@ -224,7 +225,8 @@ TEMPLATE_TEST_CASE("Tableaus: structure and Butcher order conditions", "[integra
                    nldyn::tableaus::Ralston3, nldyn::tableaus::ClassicRungeKutta4,
                    nldyn::tableaus::ThreeEighthsRule, nldyn::tableaus::BogackiShampine32,
                    nldyn::tableaus::DormandPrince54, nldyn::tableaus::Tsitouras54,
-                   nldyn::tableaus::DormandPrince853, nldyn::tableaus::Verner98) {
+                   nldyn::tableaus::DormandPrince853, nldyn::tableaus::Verner76,
+                   nldyn::tableaus::Verner98) {
   using Tableau = TestType;
   INFO(Tableau::name);
   check_structure<Tableau>();
@@ -270,7 +272,8 @@ TEST_CASE("DOP853: the 3rd-order estimator b - e3 is a third-order method",
 TEMPLATE_TEST_CASE("Tableaus: dense output is continuous, C1 and of its stated order",
                    "[integrators][tableaus]", nldyn::tableaus::BogackiShampine32,
                    nldyn::tableaus::DormandPrince54, nldyn::tableaus::Tsitouras54,
-                   nldyn::tableaus::DormandPrince853, nldyn::tableaus::Verner98) {
+                   nldyn::tableaus::DormandPrince853, nldyn::tableaus::Verner76,
+                   nldyn::tableaus::Verner98) {
   using Tableau = TestType;
   INFO(Tableau::name);
   static_assert(HasDenseOutput<Tableau>::value);

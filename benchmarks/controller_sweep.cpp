@@ -15,6 +15,9 @@
 //         to reach each error level 10^-2, 10^-2.5, ..., 10^-9 (the fewest over the half-decade
 //         tolerances 10^-3 ... 10^-14 that reach it), as a geometric mean over the levels
 //         relative to beta = 0, and the fraction of rejected steps.
+//     nldyn_controller_sweep methods [--quick]
+//         Each explicit pair with its default controller on the same three problems: the
+//         evaluations needed to reach each error level, side by side.
 // BENCHMARKS.md ("Why targets are missed") quotes both.
 
 #include <algorithm>
@@ -23,6 +26,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
@@ -189,8 +193,12 @@ double geometric_mean_ratio(const Curve& a, const Curve& b) {
   return n > 0 ? std::exp(sum / n) : NAN;
 }
 
+// The pendulum, the cart-pole and the forced Duffing oscillator of the pi-gain mode.
+constexpr const char* kProblemNames[3] = {"pendulum", "cart-pole", "Duffing"};
+
 template <class Method>
-void pi_gain_for(const char* name, const std::vector<double>& betas, int tightest) {
+std::array<Curve, 3> three_problem_curves(const nldyn::StepSizeControl<double>& control,
+                                          int tightest) {
   const auto pendulum = nldyn::unforced(nldyn::Pendulum<>());
   const nldyn::Pendulum<>::State pendulum_x0(kTheta0, 0.0);
   const auto pendulum_reference = exact_pendulum(kPendulumT1);
@@ -204,17 +212,20 @@ void pi_gain_for(const char* name, const std::vector<double>& betas, int tightes
       nldyn::with_signal(nldyn::Duffing<>(duffing_parameters), nldyn::CosineSignal<>{0.5, 1.2});
   const nldyn::Duffing<>::State duffing_x0(1.0, 0.0);
   static const auto duffing_reference = tight_reference(duffing, duffing_x0, 50.0);
+  return {
+      work_precision<Method>(pendulum, pendulum_x0, kPendulumT1, pendulum_reference, control,
+                             tightest),
+      work_precision<Method>(cart_pole, cart_pole_x0, 50.0, cart_pole_reference, control, tightest),
+      work_precision<Method>(duffing, duffing_x0, 50.0, duffing_reference, control, tightest)};
+}
 
+template <class Method>
+void pi_gain_for(const char* name, const std::vector<double>& betas, int tightest) {
   std::vector<std::array<Curve, 3>> curves;
   for (double beta : betas) {
     nldyn::StepSizeControl<double> control;
     control.beta = beta;
-    curves.push_back(
-        {work_precision<Method>(pendulum, pendulum_x0, kPendulumT1, pendulum_reference, control,
-                                tightest),
-         work_precision<Method>(cart_pole, cart_pole_x0, 50.0, cart_pole_reference, control,
-                                tightest),
-         work_precision<Method>(duffing, duffing_x0, 50.0, duffing_reference, control, tightest)});
+    curves.push_back(three_problem_curves<Method>(control, tightest));
   }
   for (std::size_t i = 0; i < betas.size(); ++i) {
     std::int64_t accepted = 0;
@@ -256,10 +267,45 @@ int pi_gain(bool quick) {
 
 }  // namespace
 
+// The evaluations each explicit pair needs for each error level on the three problems, with
+// its default controller: which method to use where, as counts.
+int methods(bool quick) {
+  const int tightest = quick ? 16 : 28;
+  const nldyn::StepSizeControl<double> defaults;
+  const std::array<std::pair<const char*, std::array<Curve, 3>>, 5> curves = {{
+      {"DormandPrince54", three_problem_curves<nldyn::DormandPrince54>(defaults, tightest)},
+      {"Tsitouras54", three_problem_curves<nldyn::Tsitouras54>(defaults, tightest)},
+      {"DormandPrince853", three_problem_curves<nldyn::DormandPrince853>(defaults, tightest)},
+      {"Verner76", three_problem_curves<nldyn::Verner76>(defaults, tightest)},
+      {"Verner98", three_problem_curves<nldyn::Verner98>(defaults, tightest)},
+  }};
+  for (std::size_t p = 0; p < 3; ++p) {
+    std::printf("%s: evaluations to reach each error level (fewest over the tolerances)\n",
+                kProblemNames[p]);
+    std::printf("%-10s", "error <=");
+    for (const auto& [name, curve] : curves) std::printf(" %16s", name);
+    std::printf("\n");
+    for (std::size_t level = 0; level < curves[0].second[p].evaluations_per_level.size(); ++level) {
+      std::printf("1e%-8.1f", -(static_cast<double>(level) + 4.0) / 2.0);
+      for (const auto& [name, curve] : curves) {
+        const double evaluations = curve[p].evaluations_per_level[level];
+        if (std::isfinite(evaluations)) {
+          std::printf(" %16.0f", evaluations);
+        } else {
+          std::printf(" %16s", "-");
+        }
+      }
+      std::printf("\n");
+    }
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
   const bool quick = argc >= 3 && std::strcmp(argv[2], "--quick") == 0;
   if (argc >= 2 && std::strcmp(argv[1], "dp5-grid") == 0) return dp5_grid(quick);
   if (argc >= 2 && std::strcmp(argv[1], "pi-gain") == 0) return pi_gain(quick);
-  std::fprintf(stderr, "usage: %s dp5-grid|pi-gain [--quick]\n", argv[0]);
+  if (argc >= 2 && std::strcmp(argv[1], "methods") == 0) return methods(quick);
+  std::fprintf(stderr, "usage: %s dp5-grid|pi-gain|methods [--quick]\n", argv[0]);
   return 2;
 }

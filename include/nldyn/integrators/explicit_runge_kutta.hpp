@@ -339,8 +339,8 @@ using DormandPrince54 = ExplicitRungeKutta<tableaus::DormandPrince54>;
 using Tsitouras54 = ExplicitRungeKutta<tableaus::Tsitouras54>;
 /// Hairer's DOP853, 8th order with 7th-order dense output (adaptive; tight tolerances).
 using DormandPrince853 = ExplicitRungeKutta<tableaus::DormandPrince853>;
-/// Verner's 7(6) pair with 6th-order dense output (adaptive; middle tolerances, about
-/// 1e-6 to 1e-10, where its 10 evaluations per step go further than DOP853's 12).
+/// Verner's 7(6) pair with 6th-order dense output (adaptive; moderate accuracy, where its
+/// 10 evaluations per step can beat DOP853's 12 and Verner 9(8)'s 16).
 using Verner76 = ExplicitRungeKutta<tableaus::Verner76>;
 /// Verner's 9(8) pair with 8th-order dense output (adaptive; the tightest tolerances, where
 /// it needs fewer evaluations than DOP853 for the same error).

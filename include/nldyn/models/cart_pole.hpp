@@ -314,12 +314,22 @@ class CartPole : public ModelTypes<ScalarType, 4, 1> {
   /// df/dx; rows 2 and 4 by the quotient rule, N / Delta with dDelta/dx1 = 2 m^2 L^2 sin x1
   /// cos x1 (see `f_and_jacobians`).
   StateJacobian jacobian_x(const State& x, const Input& u) const {
-    return f_and_jacobians(x, u).jacobian_x;
+    // Written in place rather than copied out of f_and_jacobians: the copy and the unused
+    // f and df/du cost about 10% of this function (g++ 12, BENCHMARKS.md change 20).
+    StateJacobian jacobian;
+    write_jacobian_x(x, terms(x, u), jacobian);
+    return jacobian;
   }
 
   /// df/du = [0; -m L cos x1; 0; J + m L^2] / Delta(x1).
   InputJacobian jacobian_u(const State& x, const Input& u) const {
-    return f_and_jacobians(x, u).jacobian_u;
+    (void)u;  // the force enters f linearly
+    // cos through sin_cos, as in terms(): the same value bit for bit as f_and_jacobians.
+    const Scalar mlc = mass_length_ * sin_cos(x(0)).cos;
+    const Scalar inverse_delta = Scalar(1) / (inertia_about_pivot_ * total_mass_ - mlc * mlc);
+    InputJacobian jacobian;
+    jacobian << Scalar(0), -mlc * inverse_delta, Scalar(0), inertia_about_pivot_ * inverse_delta;
+    return jacobian;
   }
 
   /// f, df/dx and df/du in one call, sharing sin and cos of x1 (and Delta, Q).
@@ -332,33 +342,12 @@ class CartPole : public ModelTypes<ScalarType, 4, 1> {
   ///   dN2/dv = -m L cos x1 dQ/dv and dN4/dv = (J + m L^2) dQ/dv for v = x2, x4, u.
   Evaluation f_and_jacobians(const State& x, const Input& u) const {
     const Terms t = terms(x, u);
-    const Scalar& g = parameters_.gravity;
-    const Scalar& I = inertia_about_pivot_;
-    const Scalar mlc = mass_length_ * t.c;
-    const Scalar d_delta = Scalar(2) * mass_length_ * mass_length_ * t.c * t.s;
-    const Scalar dq_dtheta = mass_length_ * x(1) * x(1) * t.c;
-    const Scalar dq_domega = Scalar(2) * mass_length_ * x(1) * t.s;
-    const Scalar dq_dv = -parameters_.cart_friction;
-    const Scalar dn2_dtheta =
-        total_mass_ * mass_length_ * g * t.c + mass_length_ * t.s * t.q - mlc * dq_dtheta;
-    const Scalar dn4_dtheta =
-        -mass_length_ * mass_length_ * g * (t.c * t.c - t.s * t.s) + I * dq_dtheta;
-
     Evaluation e;
     e.f << x(1), t.theta_acceleration, x(3), t.cart_acceleration;
-    e.jacobian_x.setZero();
-    e.jacobian_x(0, 1) = Scalar(1);
-    // One division shared by the eight quotients (a division costs as much as several
-    // multiplications, and they would dominate the Jacobian's cost).
+    write_jacobian_x(x, t, e.jacobian_x);
     const Scalar inverse_delta = Scalar(1) / t.delta;
-    e.jacobian_x(1, 0) = (dn2_dtheta - t.theta_acceleration * d_delta) * inverse_delta;
-    e.jacobian_x(1, 1) = -mlc * dq_domega * inverse_delta;
-    e.jacobian_x(1, 3) = -mlc * dq_dv * inverse_delta;
-    e.jacobian_x(2, 3) = Scalar(1);
-    e.jacobian_x(3, 0) = (dn4_dtheta - t.cart_acceleration * d_delta) * inverse_delta;
-    e.jacobian_x(3, 1) = I * dq_domega * inverse_delta;
-    e.jacobian_x(3, 3) = I * dq_dv * inverse_delta;
-    e.jacobian_u << Scalar(0), -mlc * inverse_delta, Scalar(0), I * inverse_delta;
+    e.jacobian_u << Scalar(0), -mass_length_ * t.c * inverse_delta, Scalar(0),
+        inertia_about_pivot_ * inverse_delta;
     return e;
   }
 
@@ -494,6 +483,33 @@ class CartPole : public ModelTypes<ScalarType, 4, 1> {
     Scalar theta_acceleration;  // x2' (A.42)
     Scalar cart_acceleration;   // x4' (A.44)
   };
+
+  // df/dx from the shared terms (the partials are listed at f_and_jacobians).
+  void write_jacobian_x(const State& x, const Terms& t, StateJacobian& jacobian) const {
+    const Scalar& g = parameters_.gravity;
+    const Scalar& I = inertia_about_pivot_;
+    const Scalar mlc = mass_length_ * t.c;
+    const Scalar d_delta = Scalar(2) * mass_length_ * mass_length_ * t.c * t.s;
+    const Scalar dq_dtheta = mass_length_ * x(1) * x(1) * t.c;
+    const Scalar dq_domega = Scalar(2) * mass_length_ * x(1) * t.s;
+    const Scalar dq_dv = -parameters_.cart_friction;
+    const Scalar dn2_dtheta =
+        total_mass_ * mass_length_ * g * t.c + mass_length_ * t.s * t.q - mlc * dq_dtheta;
+    const Scalar dn4_dtheta =
+        -mass_length_ * mass_length_ * g * (t.c * t.c - t.s * t.s) + I * dq_dtheta;
+    jacobian.setZero();
+    jacobian(0, 1) = Scalar(1);
+    // One division shared by the six quotients (a division costs as much as several
+    // multiplications, and they would dominate the Jacobian's cost).
+    const Scalar inverse_delta = Scalar(1) / t.delta;
+    jacobian(1, 0) = (dn2_dtheta - t.theta_acceleration * d_delta) * inverse_delta;
+    jacobian(1, 1) = -mlc * dq_domega * inverse_delta;
+    jacobian(1, 3) = -mlc * dq_dv * inverse_delta;
+    jacobian(2, 3) = Scalar(1);
+    jacobian(3, 0) = (dn4_dtheta - t.cart_acceleration * d_delta) * inverse_delta;
+    jacobian(3, 1) = I * dq_domega * inverse_delta;
+    jacobian(3, 3) = I * dq_dv * inverse_delta;
+  }
 
   Terms terms(const State& x, const Input& u) const {
     const Scalar& g = parameters_.gravity;

@@ -217,32 +217,29 @@ TEST_CASE("Adaptive: statistics are exact counts", "[integrators][adaptive]") {
     CHECK(r.statistics.rhs_evaluations ==
           6 * (r.statistics.accepted_steps + r.statistics.rejected_steps) + 1);
   }
-  SECTION("DOP853: 12 per step, and 3 more per step that holds a t_eval sample") {
-    auto options = tolerance(1e-9);
-    options.t_eval = {25.0};
-    const auto r = nldyn::integrate(nldyn::DormandPrince853{}, counted, pendulum.initial(), 0.0,
-                                    50.0, options);
+  // A pair with extra dense-output stages: `per_step` per attempted step, the first stage,
+  // the initial-step trial, and `per_sample` more for each step that holds a t_eval sample
+  // (the samples below lie in different steps).
+  auto check_dense_counts = [&](auto method, int per_step, int per_sample,
+                                const std::vector<double>& t_eval) {
+    calls = 0;
+    auto options = tolerance(1e-10);
+    options.t_eval = t_eval;
+    const auto r = nldyn::integrate(method, counted, pendulum.initial(), 0.0, 50.0, options);
+    REQUIRE(r.ok());
     CHECK(r.statistics.rhs_evaluations == calls);
     CHECK(r.statistics.rhs_evaluations ==
-          12 * (r.statistics.accepted_steps + r.statistics.rejected_steps) + 2 + 3);
+          per_step * (r.statistics.accepted_steps + r.statistics.rejected_steps) + 2 +
+              per_sample * static_cast<long>(t_eval.size()));
+  };
+  SECTION("DOP853: 12 per step, and 3 more per step that holds a t_eval sample") {
+    check_dense_counts(nldyn::DormandPrince853{}, 12, 3, {25.0});
   }
   SECTION("Verner 7(6): 10 per step, and 5 more per step that holds a t_eval sample") {
-    auto options = tolerance(1e-10);
-    options.t_eval = {12.5, 25.0};
-    const auto r =
-        nldyn::integrate(nldyn::Verner76{}, counted, pendulum.initial(), 0.0, 50.0, options);
-    CHECK(r.statistics.rhs_evaluations == calls);
-    CHECK(r.statistics.rhs_evaluations ==
-          10 * (r.statistics.accepted_steps + r.statistics.rejected_steps) + 2 + 2 * 5);
+    check_dense_counts(nldyn::Verner76{}, 10, 5, {12.5, 25.0});
   }
   SECTION("Verner 9(8): 16 per step, and 4 more per step that holds a t_eval sample") {
-    auto options = tolerance(1e-10);
-    options.t_eval = {12.5, 25.0};
-    const auto r =
-        nldyn::integrate(nldyn::Verner98{}, counted, pendulum.initial(), 0.0, 50.0, options);
-    CHECK(r.statistics.rhs_evaluations == calls);
-    CHECK(r.statistics.rhs_evaluations ==
-          16 * (r.statistics.accepted_steps + r.statistics.rejected_steps) + 2 + 2 * 4);
+    check_dense_counts(nldyn::Verner98{}, 16, 4, {12.5, 25.0});
   }
   SECTION("a non-FSAL pair evaluates F at each accepted point") {
     const auto r =

@@ -142,13 +142,24 @@ struct HasDenseOutput<Tableau, std::void_t<decltype(Tableau::dense)>> : std::tru
 template <class Tableau, class = void>
 struct HasExtraStages : std::false_type {};
 template <class Tableau>
-struct HasExtraStages<Tableau, std::void_t<decltype(Tableau::a_dense)>> : std::true_type {};
+struct HasExtraStages<Tableau, std::void_t<decltype(Tableau::a_extra)>> : std::true_type {};
 
-/// Stage matrix and nodes the dense output runs on: the step's own, or the extended ones.
+/// Stage matrix and nodes the dense output runs on: the step's own, or the step's extended
+/// by the extra stages' rows.
 template <class Tableau>
 std::pair<Matrix, Vector> dense_stage_matrix() {
   if constexpr (HasExtraStages<Tableau>::value) {
-    return {to_matrix(Tableau::a_dense), to_vector(Tableau::c_dense)};
+    constexpr int s = Tableau::stages;
+    constexpr int n = Tableau::dense_stages;
+    Matrix a = Matrix::Zero(n, n);
+    Vector c(n);
+    a.topLeftCorner(s, s) = to_matrix(Tableau::a);
+    c.head(s) = to_vector(Tableau::c);
+    for (int i = s; i < n; ++i) {
+      c(i) = Tableau::c_extra[i - s];
+      for (int j = 0; j < n; ++j) a(i, j) = Tableau::a_extra[i - s][j];
+    }
+    return {a, c};
   } else {
     return {to_matrix(Tableau::a), to_vector(Tableau::c)};
   }
@@ -282,14 +293,11 @@ TEMPLATE_TEST_CASE("Tableaus: dense output is continuous, C1 and of its stated o
   const auto [a_dense, c_dense] = dense_stage_matrix<Tableau>();
   constexpr int s = Tableau::stages;
 
-  // The extended tableau starts with the step's own stages and stays explicit.
+  // The extra stages use only earlier stages (the extended tableau stays explicit), and
+  // their nodes are their rows' sums.
   for (int i = 0; i < Tableau::dense_stages; ++i) {
     for (int j = i; j < Tableau::dense_stages; ++j) CHECK(a_dense(i, j) == 0);
     CHECK(std::abs(a_dense.row(i).sum() - c_dense(i)) <= kRowSumTolerance);
-    if (i < s) {
-      CHECK(c_dense(i) == Tableau::c[i]);
-      for (int j = 0; j < s; ++j) CHECK(a_dense(i, j) == Tableau::a[i][j]);
-    }
   }
 
   // theta = 1 reproduces x_new; the slopes at both ends are F(t, x) = k_0 and

@@ -20,8 +20,12 @@
 ///       // b_j(theta) = sum_q dense[j][q] theta^(q + 1):
 ///       static constexpr int dense_order = r;
 ///       static constexpr int dense_degree = d;
-///       static constexpr int dense_stages = s;          // > s when extra stages are needed,
-///       static constexpr long double dense[s][d] = {...};  // then also c_dense, a_dense
+///       static constexpr int dense_stages = n;          // s, or more with extra stages:
+///       static constexpr long double dense[n][d] = {...};
+///       // Extra stages i = s..n-1 (after an accepted step, from k_0..k_{i-1}), only the
+///       // rows beyond the step's own:
+///       static constexpr long double c_extra[n - s] = {...};
+///       static constexpr long double a_extra[n - s][n] = {...};
 ///       // DOP853-style error estimate: a third-order estimator beside e.
 ///       static constexpr long double e3[s] = {...};
 ///     };
@@ -53,7 +57,7 @@ template <class Tableau, class = void>
 struct HasExtraDenseStages : std::false_type {};
 template <class Tableau>
 struct HasExtraDenseStages<Tableau,
-                           std::void_t<decltype(Tableau::a_dense), decltype(Tableau::c_dense)>>
+                           std::void_t<decltype(Tableau::a_extra), decltype(Tableau::c_extra)>>
     : std::true_type {};
 
 template <class Tableau, class = void>
@@ -73,10 +77,10 @@ struct StageRow {
   static constexpr int count = Row;
   static constexpr long double weight(int j) { return Tableau::a[Row][j]; }
 };
-template <class Tableau, int Row>
-struct DenseStageRow {
+template <class Tableau, int Row>  // Row >= Tableau::stages: an extra dense-output stage
+struct ExtraStageRow {
   static constexpr int count = Row;
-  static constexpr long double weight(int j) { return Tableau::a_dense[Row][j]; }
+  static constexpr long double weight(int j) { return Tableau::a_extra[Row - Tableau::stages][j]; }
 };
 template <class Tableau>
 struct SolutionWeights {

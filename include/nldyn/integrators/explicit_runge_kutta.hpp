@@ -267,8 +267,8 @@ class ExplicitRungeKutta {
       State argument;
       detail::static_for<Tableau::stages, total_stages>([&](auto stage) NLDYN_DETAIL_INLINE_LAMBDA {
         constexpr int i = decltype(stage)::value;
-        detail::combine_stages<detail::DenseStageRow<Tableau, i>>(argument, &x, h, k);
-        k[i] = system(t + static_cast<Real>(Tableau::c_dense[i]) * h, argument);
+        detail::combine_stages<detail::ExtraStageRow<Tableau, i>>(argument, &x, h, k);
+        k[i] = system(t + static_cast<Real>(Tableau::c_extra[i - Tableau::stages]) * h, argument);
       });
       return total_stages - Tableau::stages;
     } else {

@@ -314,8 +314,8 @@ class CartPole : public ModelTypes<ScalarType, 4, 1> {
   /// df/dx; rows 2 and 4 by the quotient rule, N / Delta with dDelta/dx1 = 2 m^2 L^2 sin x1
   /// cos x1 (see `f_and_jacobians`).
   StateJacobian jacobian_x(const State& x, const Input& u) const {
-    // Written in place rather than copied out of f_and_jacobians: the copy and the unused
-    // f and df/du cost about 10% of this function (g++ 12, BENCHMARKS.md change 20).
+    // Written in place rather than copied out of f_and_jacobians, whose unused f and df/du
+    // g++ does not drop (BENCHMARKS.md change 21).
     StateJacobian jacobian;
     write_jacobian_x(x, terms(x, u), jacobian);
     return jacobian;
@@ -325,11 +325,8 @@ class CartPole : public ModelTypes<ScalarType, 4, 1> {
   InputJacobian jacobian_u(const State& x, const Input& u) const {
     (void)u;  // the force enters f linearly
     // cos through sin_cos, as in terms(): the same value bit for bit as f_and_jacobians.
-    const Scalar mlc = mass_length_ * sin_cos(x(0)).cos;
-    const Scalar inverse_delta = Scalar(1) / (inertia_about_pivot_ * total_mass_ - mlc * mlc);
-    InputJacobian jacobian;
-    jacobian << Scalar(0), -mlc * inverse_delta, Scalar(0), inertia_about_pivot_ * inverse_delta;
-    return jacobian;
+    const Scalar c = sin_cos(x(0)).cos;
+    return input_jacobian(c, delta_at_cos(c));
   }
 
   /// f, df/dx and df/du in one call, sharing sin and cos of x1 (and Delta, Q).
@@ -345,9 +342,7 @@ class CartPole : public ModelTypes<ScalarType, 4, 1> {
     Evaluation e;
     e.f << x(1), t.theta_acceleration, x(3), t.cart_acceleration;
     write_jacobian_x(x, t, e.jacobian_x);
-    const Scalar inverse_delta = Scalar(1) / t.delta;
-    e.jacobian_u << Scalar(0), -mass_length_ * t.c * inverse_delta, Scalar(0),
-        inertia_about_pivot_ * inverse_delta;
+    e.jacobian_u = input_jacobian(t.c, t.delta);
     return e;
   }
 
@@ -355,8 +350,7 @@ class CartPole : public ModelTypes<ScalarType, 4, 1> {
   /// the mass matrix; smallest at theta = 0 and pi, largest at theta = +-pi/2.
   Scalar delta(const Scalar& theta) const {
     using std::cos;
-    const Scalar mlc = mass_length_ * cos(theta);
-    return inertia_about_pivot_ * total_mass_ - mlc * mlc;
+    return delta_at_cos(cos(theta));
   }
 
   /// (J + m L^2) M + m J = min over theta of Delta(theta) > 0.
@@ -484,6 +478,21 @@ class CartPole : public ModelTypes<ScalarType, 4, 1> {
     Scalar cart_acceleration;   // x4' (A.44)
   };
 
+  // Delta from c = cos x1.
+  Scalar delta_at_cos(const Scalar& c) const {
+    const Scalar mlc = mass_length_ * c;
+    return inertia_about_pivot_ * total_mass_ - mlc * mlc;
+  }
+
+  // df/du = [0; -m L c; 0; J + m L^2] / Delta.
+  InputJacobian input_jacobian(const Scalar& c, const Scalar& delta) const {
+    const Scalar inverse_delta = Scalar(1) / delta;
+    InputJacobian jacobian;
+    jacobian << Scalar(0), -mass_length_ * c * inverse_delta, Scalar(0),
+        inertia_about_pivot_ * inverse_delta;
+    return jacobian;
+  }
+
   // df/dx from the shared terms (the partials are listed at f_and_jacobians).
   void write_jacobian_x(const State& x, const Terms& t, StateJacobian& jacobian) const {
     const Scalar& g = parameters_.gravity;
@@ -519,6 +528,8 @@ class CartPole : public ModelTypes<ScalarType, 4, 1> {
     t.c = angle.cos;
     t.q = u(0) + mass_length_ * x(1) * x(1) * t.s - parameters_.cart_friction * x(3);
     const Scalar mlc = mass_length_ * t.c;
+    // The arithmetic of delta_at_cos(t.c), written with this mlc: Clang 14 compiles the RK4
+    // step of f differently when it has to merge the two expressions.
     t.delta = inertia_about_pivot_ * total_mass_ - mlc * mlc;
     t.theta_acceleration = (total_mass_ * mass_length_ * g * t.s - mlc * t.q) / t.delta;
     t.cart_acceleration =

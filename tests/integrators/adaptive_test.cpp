@@ -352,6 +352,51 @@ TEST_CASE("Adaptive: failures report status, time and last good state", "[integr
   }
 }
 
+TEMPLATE_TEST_CASE("Adaptive: a right-hand side that breaks down leaves only good samples",
+                   "[integrators][adaptive]", NLDYN_ADAPTIVE_METHODS, nldyn::Rodas4) {
+  using Method = TestType;
+  INFO(Method::name);
+  const nldyn::test::FrictionlessPendulum pendulum{2.5};
+  auto options = tolerance(1e-8);
+  for (int i = 0; i <= 400; ++i) options.t_eval.push_back(0.025 * i);
+  using Breaking = nldyn::test::BreakingDown<nldyn::test::FrictionlessPendulum>;
+  long clean_calls = 0;
+  const Breaking never{pendulum, std::numeric_limits<long>::max(), &clean_calls};
+  REQUIRE(nldyn::integrate(Method{}, never, pendulum.initial(), 0.0, 10.0, options).ok());
+
+  double worst_sample_error = 0.0;
+  for (long m = 1; m <= std::min(clean_calls, 240L); ++m) {
+    INFO("F breaks down at call " << m);
+    long calls = 0;
+    double observed_t = -1.0;
+    Vector2 observed_x = Vector2::Constant(std::nan(""));
+    const auto r = nldyn::integrate(Method{}, Breaking{pendulum, m, &calls}, pendulum.initial(),
+                                    0.0, 10.0, options, [&](double t, const Vector2& x) {
+                                      observed_t = t;
+                                      observed_x = x;
+                                    });
+    REQUIRE(r.status == nldyn::IntegrationStatus::non_finite_state);
+    CHECK(r.failure_time >= r.t);
+    // The run ends at a point it reached, the last one the observer saw.
+    CHECK(observed_t == r.t);
+    CHECK(observed_x == r.x);
+    CHECK((r.x - pendulum.exact(r.t)).norm() <= 1e-6);
+    // Every sample up to there and none beyond, each finite and accurate.
+    const auto expected = std::count_if(options.t_eval.begin(), options.t_eval.end(),
+                                        [&](double t) { return t <= r.t; });
+    REQUIRE(static_cast<long>(r.trajectory.size()) == expected);
+    for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
+      REQUIRE(r.trajectory.states[i].allFinite());
+      worst_sample_error =
+          std::max(worst_sample_error,
+                   (r.trajectory.states[i] - pendulum.exact(r.trajectory.times[i])).norm());
+    }
+  }
+  // As accurate as the unbroken run's (2e-8 to 1e-7): a step whose interpolant would have
+  // needed a broken evaluation was retried, not sampled some other way.
+  CHECK(worst_sample_error <= 1e-6);
+}
+
 TEST_CASE("Adaptive: misuse throws std::invalid_argument naming the value",
           "[integrators][adaptive]") {
   const nldyn::test::LinearOscillator oscillator;

@@ -5,6 +5,7 @@
 #include <nldyn/models/pendulum.hpp>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "support/catch.hpp"
@@ -43,6 +44,36 @@ TEMPLATE_TEST_CASE("Events: the pendulum's quarter period matches K(k)", "[integ
     CHECK(result.t == result.events[0].t);
     CHECK(std::abs(result.x(0)) <= 1e-12);  // located on theta = 0
     CHECK_FALSE(result.events[0].rising);
+  }
+}
+
+TEMPLATE_TEST_CASE("Events: a right-hand side that breaks down leaves no NaN event",
+                   "[integrators][events]", nldyn::DormandPrince853, nldyn::Verner76,
+                   nldyn::Verner98) {
+  // The root search needs the stages only the interpolant uses. Where F breaks down at one of
+  // them, the search runs on cubic Hermite interpolation between the step's ends.
+  using Breaking = nldyn::test::BreakingDown<nldyn::test::FrictionlessPendulum>;
+  const nldyn::test::FrictionlessPendulum pendulum{2.5};
+  const double quarter = std::comp_ellint_1(std::sin(2.5 / 2));  // zeros at (2n + 1) K(k)
+  long clean_calls = 0;
+  const auto clean = nldyn::integrate(
+      TestType{}, Breaking{pendulum, std::numeric_limits<long>::max(), &clean_calls},
+      pendulum.initial(), 0.0, 12.0, tolerance(1e-10), nldyn::events(nldyn::record_event(angle)));
+  REQUIRE(clean.ok());
+  REQUIRE(clean.events.size() == 2);
+  for (long m = 1; m <= clean_calls; ++m) {
+    INFO(TestType::name << ", F breaks down at call " << m);
+    long calls = 0;
+    const auto r =
+        nldyn::integrate(TestType{}, Breaking{pendulum, m, &calls}, pendulum.initial(), 0.0, 12.0,
+                         tolerance(1e-10), nldyn::events(nldyn::record_event(angle)));
+    REQUIRE(r.status == nldyn::IntegrationStatus::non_finite_state);
+    for (std::size_t i = 0; i < r.events.size(); ++i) {
+      REQUIRE(r.events[i].x.allFinite());
+      CHECK(r.events[i].t <= r.t);
+      CHECK_THAT(r.events[i].t, WithinAbs((2.0 * static_cast<double>(i) + 1.0) * quarter, 1e-3));
+      CHECK(std::abs(r.events[i].x(0)) <= 1e-3);
+    }
   }
 }
 

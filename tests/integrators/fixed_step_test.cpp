@@ -4,7 +4,9 @@
 #include <nldyn/integrators/integrate.hpp>
 #include <nldyn/models/pendulum.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <vector>
@@ -231,25 +233,77 @@ TEST_CASE("Fixed-step: a run without output computes exactly what an observed ru
     CHECK(check_unobserved_matches_observed<nldyn::RungeKutta4>(
               system, Scalar1::Constant(1.0).eval(), 2.0, options) == 6);
   }
-  SECTION("F turns NaN at a new point: the point stands, the run ends there") {
+  SECTION("F turns NaN at a new point: the run ends at the step's start") {
     // Explicit Euler evaluates F only at step starts, so the step to t = 0.6 succeeds and
     // F(0.6, x) is the first non-finite value.
     auto system = [](double t, const Scalar1& x) -> Scalar1 {
       return t > 0.55 ? Scalar1::Constant(std::nan("")) : Scalar1(-x);
     };
     const Scalar1 x0 = Scalar1::Constant(1.0);
-    // The sixth step's end is the result but is not observed: F there is not finite.
+    // The run could not go on from there: it ends at the step's start, t = 0.5, the last
+    // point the observer sees (t0 and five steps).
     CHECK(check_unobserved_matches_observed<nldyn::ExplicitEuler>(system, x0, 2.0, options) == 6);
     const auto result = nldyn::integrate(nldyn::ExplicitEuler{}, system, x0, 0.0, 2.0, options);
     CHECK(result.status == nldyn::IntegrationStatus::non_finite_state);
-    CHECK(result.statistics.accepted_steps == 6);
-    CHECK_THAT(result.t, WithinAbs(0.6, 1e-15));
-    CHECK_THAT(result.x(0), WithinRel(std::pow(0.9, 6), 1e-14));
+    CHECK(result.statistics.accepted_steps == 5);
+    CHECK_THAT(result.t, WithinAbs(0.5, 1e-15));
+    CHECK_THAT(result.failure_time, WithinAbs(0.6, 1e-15));
+    CHECK_THAT(result.x(0), WithinRel(std::pow(0.9, 5), 1e-14));
   }
   SECTION("the step limit") {
     options.max_steps = 7;
     CHECK(check_unobserved_matches_observed<nldyn::RungeKutta4>(
               nldyn::test::LinearOscillator{}, Vector2(1, 0), 5.0, options) == 1 + 7);
+  }
+}
+
+TEMPLATE_TEST_CASE(
+    "Fixed-step: a right-hand side that breaks down leaves the unbroken run's samples",
+    "[integrators][fixed_step]", nldyn::ExplicitEuler, nldyn::Heun, nldyn::RungeKutta4,
+    nldyn::BackwardEuler, nldyn::ImplicitMidpoint, nldyn::Trapezoidal) {
+  using Method = TestType;
+  using Breaking = nldyn::test::BreakingDown<nldyn::test::FrictionlessPendulum>;
+  const nldyn::test::FrictionlessPendulum pendulum{2.5};
+  nldyn::IntegrateOptions<double> options;
+  options.dt = 0.05;
+  for (int i = 0; i <= 200; ++i) options.t_eval.push_back(0.0125 * i);
+  long clean_calls = 0;
+  std::vector<double> clean_times;
+  std::vector<Vector2> clean_states;
+  const auto clean =
+      nldyn::integrate(Method{}, Breaking{pendulum, std::numeric_limits<long>::max(), &clean_calls},
+                       pendulum.initial(), 0.0, 2.5, options, [&](double t, const Vector2& x) {
+                         clean_times.push_back(t);
+                         clean_states.push_back(x);
+                       });
+  REQUIRE(clean.ok());
+
+  for (long m = 1; m <= std::min(clean_calls, 240L); ++m) {
+    INFO("F breaks down at call " << m);
+    long calls = 0;
+    std::size_t observed = 0;
+    const auto r = nldyn::integrate(Method{}, Breaking{pendulum, m, &calls}, pendulum.initial(),
+                                    0.0, 2.5, options, [&](double, const Vector2&) { ++observed; });
+    // A breakdown inside an implicit method's Newton iteration is a solver failure.
+    REQUIRE((r.status == nldyn::IntegrationStatus::non_finite_state ||
+             r.status == nldyn::IntegrationStatus::solver_failure));
+    // The run ends at the last grid point it reached, the last one the observer saw, with the
+    // unbroken run's state there. The failure is the end of the step that broke down, or t0
+    // when F broke down there (the first call).
+    REQUIRE(observed >= 1);
+    REQUIRE(observed < clean_times.size());
+    CHECK(r.t == clean_times[observed - 1]);
+    CHECK(r.x == clean_states[observed - 1]);
+    CHECK(r.statistics.accepted_steps == static_cast<std::int64_t>(observed) - 1);
+    CHECK(r.failure_time == (m == 1 ? 0.0 : clean_times[observed]));
+    // Every sample up to there and none beyond, bit for bit the unbroken run's.
+    const auto expected = std::count_if(options.t_eval.begin(), options.t_eval.end(),
+                                        [&](double t) { return t <= r.t; });
+    REQUIRE(static_cast<long>(r.trajectory.size()) == expected);
+    for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
+      CHECK(r.trajectory.times[i] == clean.trajectory.times[i]);
+      CHECK(r.trajectory.states[i] == clean.trajectory.states[i]);
+    }
   }
 }
 

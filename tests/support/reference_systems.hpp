@@ -47,4 +47,20 @@ struct Monomial {
   }
 };
 
+/// `system` with a right-hand side that breaks down for good (NaN) from its m-th call on.
+/// With m running over the calls of a run, the breakdown falls on every kind of evaluation
+/// a method makes: a stage, the end derivative, a stage only the interpolant uses, a
+/// finite-difference Jacobian, a Newton iteration.
+template <class System>
+struct BreakingDown {
+  System system;
+  long breaks_at;
+  long* calls;
+  Eigen::Vector2d operator()(double t, const Eigen::Vector2d& x) const {
+    Eigen::Vector2d f = system(t, x);
+    if (++*calls >= breaks_at) f.setConstant(std::nan(""));
+    return f;
+  }
+};
+
 }  // namespace nldyn::test

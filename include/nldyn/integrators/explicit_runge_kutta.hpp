@@ -277,6 +277,16 @@ class ExplicitRungeKutta {
     }
   }
 
+  /// Whether the stages that only the dense output uses are all finite (true when there are
+  /// none); `k` as completed by complete_dense_stages.
+  template <class State>
+  static bool dense_stages_finite(const Stages<State>& k) {
+    for (int i = Tableau::stages; i < total_stages; ++i) {
+      if (!all_finite(k[static_cast<std::size_t>(i)])) return false;
+    }
+    return true;
+  }
+
   /// x(t + theta h) for theta in [0, 1] within the step (t, x) -> (t + h, x_new) whose
   /// stages are k (dense stages completed) and whose end derivative is f_new. Uses the
   /// method's interpolant, or cubic Hermite when it has none.

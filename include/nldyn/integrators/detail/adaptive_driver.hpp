@@ -5,17 +5,27 @@
 /// The adaptive loop for embedded explicit Runge-Kutta pairs: error-controlled steps with
 /// the PI controller, FSAL reuse, dense output at requested times, and failure reporting.
 ///
-/// A step whose result is not finite, or that leaves the model's domain, is rejected and
-/// retried with a step ten times smaller, since a too-large step is the usual cause. When
-/// the step size can shrink no further the integration ends with `non_finite_state` or
-/// `domain_left` at the last good point (so the failure is located to the time resolution),
-/// and with `step_size_underflow` when the error test itself cannot be met.
+/// A step whose result or whose end derivative F(t_new, x_new) is not finite, or that leaves
+/// the model's domain, is rejected and retried with a step ten times smaller, since a
+/// too-large step is the usual cause. When the step size can shrink no further the
+/// integration ends with `non_finite_state` or `domain_left` at the last good point: a state
+/// inside the domain with a finite derivative, from which the integration could go on, and
+/// up to which every sample is recorded (so the failure is located to the time resolution).
+/// It ends with `step_size_underflow` when the error test itself cannot be met.
+///
+/// The interpolants of DOP853 and the Verner pairs also use stages evaluated only for dense
+/// output, at points inside a step. A step that holds a t_eval sample evaluates them before
+/// it is accepted, and is rejected like a non-finite one when F is not finite at one of
+/// them. Otherwise they are evaluated only if an event's root search needs them; should F
+/// be non-finite there, that search runs on cubic Hermite interpolation between the step's
+/// ends instead, so that no event state is NaN.
 
 #include <cmath>
 #include <cstdint>
 #include <limits>
 
 #include "nldyn/integrators/detail/integration_support.hpp"
+#include "nldyn/integrators/hermite_interpolation.hpp"
 #include "nldyn/integrators/integration_result.hpp"
 #include "nldyn/integrators/observer.hpp"
 #include "nldyn/integrators/step_size_control.hpp"
@@ -99,28 +109,50 @@ IntegrationResult<State> integrate_adaptive(System& system, const State& x0,
     last_rejection = judge_trial_step(system, x_new, finite, err, step, controller, stats, h);
     if (last_rejection != Rejection::none) continue;
 
-    // Accepted. F at the new point: the FSAL stage, or one more evaluation.
+    // F at the new point: the FSAL stage, or one more evaluation. Where it is not finite the
+    // integration could not go on from x_new, and no interpolant of the step could be
+    // evaluated: the step is rejected like one whose result is not finite. (Most FSAL pairs
+    // already reject it through the error estimate, which weights the last stage.)
     if constexpr (Method::fsal) {
       copy_state(f_new, k[Method::stages - 1]);
     } else {
       f_new = system(t_new, x_new);
       ++stats.rhs_evaluations;
     }
+    if (!all_finite(f_new)) {
+      last_rejection = reject_trial_step(system, x_new, false, err, step, controller, stats, h);
+      continue;
+    }
+    // The interpolant-only stages, when a sample inside the step needs them (see above).
+    bool stages_complete = false;
+    bool dense_stages_finite = true;
+    if constexpr (Method::total_stages > Method::stages) {
+      if (output_times.pending_before(t_new)) {
+        stats.rhs_evaluations += Method::complete_dense_stages(system, t, x, signed_h, k);
+        stages_complete = true;
+        if (!Method::dense_stages_finite(k)) {
+          last_rejection = reject_trial_step(system, x_new, false, err, step, controller, stats, h);
+          continue;
+        }
+      }
+    }
     ++stats.accepted_steps;
     if (stiffness.after_accept(signed_h, x, x_new, k) && !result.probably_stiff_at) {
       result.probably_stiff_at = t_new;
     }
     // Dense output of this step; DOP853's extra stages are evaluated only if it is used.
-    bool stages_complete = false;
     auto state_at = [&](const Scalar& ts) -> State {
       if (ts == t_new) return x_new;
+      const Scalar theta = (ts - t) / signed_h;
       if (!stages_complete) {
         stats.rhs_evaluations += Method::complete_dense_stages(system, t, x, signed_h, k);
+        dense_stages_finite = Method::dense_stages_finite(k);
         stages_complete = true;
       }
-      return Method::dense_output(Scalar((ts - t) / signed_h), signed_h, x, x_new, k, f_new);
+      if (!dense_stages_finite)
+        return hermite_interpolate<State>(theta, signed_h, x, x_new, k[0], f_new);
+      return Method::dense_output(theta, signed_h, x, x_new, k, f_new);
     };
-    const bool f_new_finite = all_finite(f_new);
     const StepEnd end =
         complete_step(result, options, output_times, events, observer, t, t_new, x_new, state_at);
     if (end == StepEnd::finished) return result;
@@ -133,7 +165,6 @@ IntegrationResult<State> integrate_adaptive(System& system, const State& x0,
       if (!all_finite(k[0])) return fail(IntegrationStatus::non_finite_state, result.t);
       continue;
     }
-    if (!f_new_finite) return fail(IntegrationStatus::non_finite_state, t_new);
     copy_state(k[0], f_new);
   }
   result.failure_time = result.t;

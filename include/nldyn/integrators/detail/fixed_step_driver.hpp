@@ -5,7 +5,8 @@
 /// The fixed-step loop for explicit Runge-Kutta methods. Time is t0 + k dt, never
 /// accumulated, and the last step lands exactly on t1. F at each new state is computed once
 /// and serves both as the next step's first stage and as the derivative for cubic Hermite
-/// dense output at requested times.
+/// dense output at requested times. A step whose result or whose end derivative is not
+/// finite ends the run at its start, the last point from which the run could go on.
 
 #include <cstdint>
 #include <type_traits>
@@ -129,9 +130,8 @@ IntegrationResult<State> integrate_fixed_step(
           ++evaluations;
         }
         if (!finite_state(f_new)) {
-          ++accepted;
-          t = t_next;
-          x = x_new;
+          // The run could not go on from x_new, nor interpolate the step: it ends at the
+          // step's start, as the adaptive loop ends at its last good point.
           finish(IntegrationStatus::non_finite_state, t_next);
           return;
         }

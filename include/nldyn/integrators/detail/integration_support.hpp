@@ -91,6 +91,12 @@ class OutputTimes {
 
   bool pending() const { return next_ < times_.size(); }
 
+  /// Whether a requested time not yet recorded lies before t_end, inside the step that ends
+  /// there: one that needs the step's interpolant rather than its end point.
+  bool pending_before(const Scalar& t_end) const {
+    return pending() && reached(times_[next_], t_end) && times_[next_] != t_end;
+  }
+
   /// Records every requested time t with t in [t_start, t_end] (in the direction of
   /// integration) not yet recorded, as interpolate(t).
   template <class State, class Interpolant>

@@ -74,6 +74,7 @@ IntegrationResult<State> integrate_rosenbrock(
   State dfdt(x0.size());
   State x = x0;
   State x_new(x0.size());
+  State f_new(x0.size());
   bool derivatives_current = false;  // dF/dx and dF/dt belong to (result.t, x)
   Rejection last_rejection = Rejection::none;
 
@@ -104,6 +105,17 @@ IntegrationResult<State> integrate_rosenbrock(
     const Scalar err = finite ? Method::error_norm(u, x, x_new, tolerances) : Scalar(0);
     last_rejection = judge_trial_step(system, x_new, finite, err, step, controller, stats, h);
     if (last_rejection != Rejection::none) continue;
+    // F at the new point starts the next step (Rosenbrock methods are not FSAL). Where it is
+    // not finite the integration could not go on from x_new: the step is rejected like one
+    // whose result is not finite, as in the explicit adaptive loop.
+    if (!trial.last) {
+      f_new = system(t_new, x_new);
+      ++stats.rhs_evaluations;
+      if (!all_finite(f_new)) {
+        last_rejection = reject_trial_step(system, x_new, false, err, step, controller, stats, h);
+        continue;
+      }
+    }
 
     ++stats.accepted_steps;
     if (dense && output_times.pending()) {
@@ -119,10 +131,7 @@ IntegrationResult<State> integrate_rosenbrock(
     if (options.record_steps) result.trajectory.push_back(t_new, x);
     if (!notify(observer, t_new, x)) return fail(IntegrationStatus::stopped_by_observer, t_new);
     if (trial.last) break;
-    // F at the new point starts the next step (Rosenbrock methods are not FSAL).
-    f0 = system(t_new, x);
-    ++stats.rhs_evaluations;
-    if (!all_finite(f0)) return fail(IntegrationStatus::non_finite_state, t_new);
+    f0 = f_new;
     h = min(controller.after_accept(step, err), max_step);
   }
   result.failure_time = result.t;

@@ -88,12 +88,8 @@ IntegrationResult<State> integrate_with_stepper(
     if ((uses_start_derivative && more) || dense) {
       f_new = system(t_next, x_new);
       ++stats.rhs_evaluations;
-      if (!all_finite(f_new)) {
-        ++stats.accepted_steps;
-        result.t = t_next;
-        result.x = x_new;
-        return fail(IntegrationStatus::non_finite_state, t_next);
-      }
+      // As in the explicit fixed-step loop: the run ends at the step's start.
+      if (!all_finite(f_new)) return fail(IntegrationStatus::non_finite_state, t_next);
     }
     ++stats.accepted_steps;
     if (dense) {

@@ -104,38 +104,40 @@ IntegrationResult<State> integrate_adaptive(System& system, const State& x0,
     Method::advance(system, t, x, signed_h, k, x_new);
     stats.rhs_evaluations += Method::stages - 1;
 
-    const bool finite = all_finite(x_new);
+    bool finite = all_finite(x_new);
     const Scalar err = finite ? Method::error_norm(signed_h, k, x, x_new, tolerances) : Scalar(0);
-    last_rejection = judge_trial_step(system, x_new, finite, err, step, controller, stats, h);
-    if (last_rejection != Rejection::none) continue;
-
-    // F at the new point: the FSAL stage, or one more evaluation. Where it is not finite the
-    // integration could not go on from x_new, and no interpolant of the step could be
-    // evaluated: the step is rejected like one whose result is not finite. (Most FSAL pairs
-    // already reject it through the error estimate, which weights the last stage.)
-    if constexpr (Method::fsal) {
-      copy_state(f_new, k[Method::stages - 1]);
-    } else {
-      f_new = system(t_new, x_new);
-      ++stats.rhs_evaluations;
-    }
-    if (!all_finite(f_new)) {
-      last_rejection = reject_trial_step(system, x_new, false, err, step, controller, stats, h);
-      continue;
-    }
-    // The interpolant-only stages, when a sample inside the step needs them (see above).
+    // err <= 1 is false for NaN, and err >= 0, so it also says that err is finite.
+    bool accepted = finite && err <= Scalar(1) && inside_domain(system, x_new);
     bool stages_complete = false;
     bool dense_stages_finite = true;
-    if constexpr (Method::total_stages > Method::stages) {
-      if (output_times.pending_before(t_new)) {
-        stats.rhs_evaluations += Method::complete_dense_stages(system, t, x, signed_h, k);
-        stages_complete = true;
-        if (!Method::dense_stages_finite(k)) {
-          last_rejection = reject_trial_step(system, x_new, false, err, step, controller, stats, h);
-          continue;
+    if (accepted) {
+      // F at the new point: the FSAL stage, or one more evaluation. Where it is not finite
+      // the integration could not go on from x_new, and no interpolant of the step could be
+      // evaluated: the step is rejected like one whose result is not finite. (Most FSAL
+      // pairs already reject it through the error estimate, which weights the last stage.)
+      if constexpr (Method::fsal) {
+        copy_state(f_new, k[Method::stages - 1]);
+      } else {
+        f_new = system(t_new, x_new);
+        ++stats.rhs_evaluations;
+      }
+      finite = accepted = all_finite(f_new);
+      // The interpolant-only stages, when a sample inside the step needs them (see above).
+      if constexpr (Method::total_stages > Method::stages) {
+        if (accepted && output_times.pending_before(t_new)) {
+          stats.rhs_evaluations += Method::complete_dense_stages(system, t, x, signed_h, k);
+          stages_complete = true;
+          finite = accepted = Method::dense_stages_finite(k);
         }
       }
     }
+    // One call site for every kind of rejection: a second one made g++ keep less of the loop
+    // in registers (about 60 more instructions per Verner 9(8) step, callgrind).
+    if (!accepted) {
+      last_rejection = reject_trial_step(system, x_new, finite, err, step, controller, stats, h);
+      continue;
+    }
+    last_rejection = Rejection::none;
     ++stats.accepted_steps;
     if (stiffness.after_accept(signed_h, x, x_new, k) && !result.probably_stiff_at) {
       result.probably_stiff_at = t_new;

@@ -77,6 +77,43 @@ TEMPLATE_TEST_CASE("Events: a right-hand side that breaks down leaves no NaN eve
   }
 }
 
+TEMPLATE_TEST_CASE(
+    "Events: implicit, structure-preserving and Rosenbrock methods locate the "
+    "quarter period",
+    "[integrators][events]", nldyn::BackwardEuler, nldyn::ImplicitMidpoint, nldyn::Trapezoidal,
+    nldyn::SemiImplicitEuler, nldyn::SymplecticEuler, nldyn::StormerVerlet, nldyn::Rodas4) {
+  // The fixed-step methods locate theta = 0 on cubic Hermite interpolation; the event time
+  // then carries the method's global error, of order p in dt: halving dt divides it by 2^p.
+  // Rodas4 locates it on its own interpolant, within its tolerance.
+  using Method = TestType;
+  INFO(Method::name);
+  const auto system = nldyn::unforced(nldyn::Pendulum<>{});
+  const double theta0 = 2.0;
+  const double quarter = std::comp_ellint_1(std::sin(theta0 / 2));
+  auto event_time_error = [&](double dt) {
+    auto options = tolerance(1e-11);
+    options.dt = dt;
+    const auto result = nldyn::integrate(
+        Method{}, system, Vector2(theta0, 0.0), 0.0, 10.0, options,
+        nldyn::events(nldyn::terminal_event(angle, nldyn::EventDirection::falling)));
+    REQUIRE(result.status == nldyn::IntegrationStatus::stopped_by_event);
+    REQUIRE(result.events.size() == 1);
+    CHECK(result.t == result.events[0].t);
+    CHECK(std::abs(result.x(0)) <= 1e-12);  // located on theta = 0 of the interpolant
+    return std::abs(result.events[0].t - quarter);
+  };
+  if constexpr (nldyn::method_kind_v<Method> == nldyn::MethodKind::rosenbrock) {
+    CHECK(event_time_error(0.0) <= 1e-8);
+  } else {
+    const double dt = 2e-3;
+    const double coarse = event_time_error(dt);
+    const double fine = event_time_error(dt / 2);
+    INFO("errors " << coarse << ", " << fine);
+    CHECK(coarse <= 2 * std::pow(dt, Method::order));
+    CHECK_THAT(std::log2(coarse / fine), WithinAbs(Method::order, 0.2));
+  }
+}
+
 TEST_CASE("Events: a linear oscillator crosses zero every pi", "[integrators][events]") {
   const nldyn::test::LinearOscillator oscillator{1.0};
   // x1 = cos t: zeros at pi/2 + n pi.
@@ -99,9 +136,15 @@ TEST_CASE("Events: a linear oscillator crosses zero every pi", "[integrators][ev
   }
 }
 
-TEST_CASE("Events: a bouncing ball bounces at the closed-form times", "[integrators][events]") {
+TEMPLATE_TEST_CASE("Events: a bouncing ball bounces at the closed-form times",
+                   "[integrators][events]", nldyn::DormandPrince54, nldyn::Rodas4,
+                   nldyn::Trapezoidal, nldyn::ImplicitMidpoint) {
   // Height y, velocity v: y'' = -g. Dropped from h0 at rest, it lands at sqrt(2 h0 / g); each
-  // bounce reverses v with restitution e, so flights last 2 e^n v1 / g with v1 = g t1.
+  // bounce reverses v with restitution e, so flights last 2 e^n v1 / g with v1 = g t1. Each
+  // method integrates this motion exactly, the trapezoidal and implicit midpoint rules too
+  // (v is linear in t), and its interpolant reproduces it (cubic Hermite for the fixed-step
+  // ones), so only the root search stands between the events and the closed form.
+  INFO(TestType::name);
   const double g = 9.81;
   const double e = 0.8;
   const double h0 = 2.0;
@@ -109,8 +152,12 @@ TEST_CASE("Events: a bouncing ball bounces at the closed-form times", "[integrat
   auto ground = nldyn::reset_event([](double, const Vector2& x) { return x(0); },
                                    nldyn::EventDirection::falling,
                                    [e](double, Vector2& x) { x(1) = -e * x(1); });
-  const auto result = nldyn::integrate(nldyn::DormandPrince54{}, ball, Vector2(h0, 0), 0.0, 5.0,
-                                       tolerance(1e-12), nldyn::events(ground));
+  auto options = tolerance(1e-12);
+  if constexpr (nldyn::method_kind_v<TestType> == nldyn::MethodKind::implicit_fixed_step) {
+    options.dt = 0.01;
+  }
+  const auto result =
+      nldyn::integrate(TestType{}, ball, Vector2(h0, 0), 0.0, 5.0, options, nldyn::events(ground));
   REQUIRE(result.ok());
   const double t1 = std::sqrt(2 * h0 / g);
   std::vector<double> expected{t1};

@@ -46,8 +46,9 @@ std::vector<double> turning_points(double y0, double mu_k, double mu_s) {
 
 }  // namespace
 
-TEST_CASE("Stick-slip: Coulomb free vibration turns and sticks at the closed-form points",
-          "[integrators][switched][stick_slip]") {
+TEMPLATE_TEST_CASE("Stick-slip: Coulomb free vibration turns and sticks at the closed-form points",
+                   "[integrators][switched][stick_slip]", nldyn::DormandPrince54, nldyn::Rodas4) {
+  INFO(TestType::name);
   const double mu_k = 0.1;
   const double mu_s = 0.15;
   const auto model = coulomb_model(mu_s, mu_k);
@@ -57,7 +58,7 @@ TEST_CASE("Stick-slip: Coulomb free vibration turns and sticks at the closed-for
     const double t_end = kPi * static_cast<double>(expected.size()) + 5.0;
     auto options = tight();
     options.record_steps = true;
-    const auto result = nldyn::integrate_switched(nldyn::DormandPrince54{}, nldyn::unforced(model),
+    const auto result = nldyn::integrate_switched(TestType{}, nldyn::unforced(model),
                                                   State(y0, 0.0), 0.0, t_end, options);
     REQUIRE(result.ok());
     // One switch per turning point after the start: slips end there; the last one sticks.

@@ -98,17 +98,13 @@ IntegrationResult<State> integrate(const Method& /*method*/, System&& system, co
     return detail::integrate_adaptive<Method>(system, x0, t0, t1, options, observer, events);
   } else if constexpr (kind == MethodKind::explicit_fixed_step) {
     return detail::integrate_fixed_step<Method>(system, x0, t0, t1, options, observer, events);
+  } else if constexpr (kind == MethodKind::rosenbrock) {
+    return detail::integrate_rosenbrock<Method>(system, x0, t0, t1, options, observer, events);
   } else {
-    static_assert(std::decay_t<decltype(events)>::size == 0,
-                  "events are located only by the explicit Runge-Kutta methods so far");
-    if constexpr (kind == MethodKind::rosenbrock) {
-      return detail::integrate_rosenbrock<Method>(system, x0, t0, t1, options, observer);
-    } else {
-      static_assert(
-          kind == MethodKind::implicit_fixed_step || kind == MethodKind::structure_preserving,
-          "unknown method kind");
-      return detail::integrate_with_stepper<Method>(system, x0, t0, t1, options, observer);
-    }
+    static_assert(
+        kind == MethodKind::implicit_fixed_step || kind == MethodKind::structure_preserving,
+        "unknown method kind");
+    return detail::integrate_with_stepper<Method>(system, x0, t0, t1, options, observer, events);
   }
 }
 

@@ -6,7 +6,8 @@
 /// explicit adaptive loop (adaptive_driver.hpp): the same error norm and PI controller, the
 /// same handling of non-finite and out-of-domain trial steps (rejected and retried ten times
 /// smaller, reported at the last good point when the step can shrink no further), the same
-/// statuses, t_eval through the method's dense output, and the observer. In addition it
+/// statuses, t_eval and events through the method's dense output, and the observer. In
+/// addition it
 /// evaluates dF/dx and dF/dt once per accepted step (kept across rejections) and factorises
 /// W = I / (h gamma) - J once per attempted step.
 
@@ -22,11 +23,11 @@
 
 namespace nldyn::detail {
 
-template <class Method, class System, class State, class Observer>
+template <class Method, class System, class State, class Observer, class Events>
 IntegrationResult<State> integrate_rosenbrock(
     System& system, const State& x0, const typename State::Scalar& t0,
     const typename State::Scalar& t1, const IntegrateOptions<typename State::Scalar>& options,
-    Observer& observer) {
+    Observer& observer, Events& event_set) {
   using Scalar = typename State::Scalar;
   using std::abs;
   using std::min;
@@ -46,8 +47,9 @@ IntegrationResult<State> integrate_rosenbrock(
 
   const bool forward = t1 >= t0;
   const Scalar direction = forward ? Scalar(1) : Scalar(-1);
-  const bool dense = !options.t_eval.empty();
   OutputTimes<Scalar> output_times(options.t_eval, forward);
+  EventLocator<Events, State> events(event_set, forward);
+  events.start(t0, x0);
 
   if (!start_at_initial_point(result, system, options, output_times, observer, 0)) return result;
   if (t1 == t0) return result;
@@ -118,23 +120,28 @@ IntegrationResult<State> integrate_rosenbrock(
     }
 
     ++stats.accepted_steps;
-    if (dense && output_times.pending()) {
-      output_times.record_within(t_new, result.trajectory, [&](const Scalar& ts) {
-        if (ts == t_new) return x_new;
-        return Method::dense_output(Scalar((ts - t) / signed_h), x, x_new, u);
-      });
-    }
-    x = x_new;
-    result.t = t_new;
-    result.x = x;
+    auto state_at = [&](const Scalar& ts) -> State {
+      if (ts == t_new) return x_new;
+      return Method::dense_output(Scalar((ts - t) / signed_h), x, x_new, u);
+    };
+    const StepEnd end =
+        complete_step(result, options, output_times, events, observer, t, t_new, x_new, state_at);
+    if (end == StepEnd::finished) return result;
+    copy_state(x, result.x);
     derivatives_current = false;
-    if (options.record_steps) result.trajectory.push_back(t_new, x);
-    if (!notify(observer, t_new, x)) return fail(IntegrationStatus::stopped_by_observer, t_new);
+    h = min(controller.after_accept(step, err), max_step);
+    if (end == StepEnd::restarted) {
+      // The state changed at an event (possibly within the last step): F afresh there.
+      f0 = system(result.t, x);
+      ++stats.rhs_evaluations;
+      if (!all_finite(f0)) return fail(IntegrationStatus::non_finite_state, result.t);
+      continue;
+    }
     if (trial.last) break;
     f0 = f_new;
-    h = min(controller.after_accept(step, err), max_step);
   }
   result.failure_time = result.t;
+  finish_events(result, events);
   return result;
 }
 

@@ -16,6 +16,7 @@
 #include <nldyn/core/numeric_jacobian.hpp>
 #include <nldyn/models/cart_pole.hpp>
 #include <nldyn/models/duffing.hpp>
+#include <nldyn/models/mass_spring.hpp>
 #include <nldyn/models/pendulum.hpp>
 
 #include "benchmark_support.hpp"
@@ -95,6 +96,17 @@ struct AutoDiffX {
 const nldyn::Pendulum<> kPendulum(nldyn::PendulumParameters<double>{1.0, 0.1, 1.0});
 const nldyn::CartPole<> kCartPole{};
 const nldyn::Duffing<> kDuffing(nldyn::DuffingParameters<double>{1.0, 0.2, 1.0, 0.5});
+const nldyn::CartPoleReduced<> kCartPoleReduced{};
+// Khalil A.2 with a hardening spring and viscous friction (smooth, no transcendental call),
+// and with a softening spring and tanh-regularised Stribeck friction (one exp and one tanh).
+const nldyn::MassSpring<nldyn::HardeningSpring<>, nldyn::LinearViscousFriction<>>
+    kMassSpringHardening({1.0, 9.81}, nldyn::HardeningSpring<>(1.0, 0.5),
+                         nldyn::LinearViscousFriction<>(0.3));
+const nldyn::MassSpring<nldyn::SofteningSpring<>,
+                        nldyn::RegularizedFriction<nldyn::StribeckFriction<>>>
+    kMassSpringStribeck({1.0, 9.81}, nldyn::SofteningSpring<>(1.0, 0.2),
+                        nldyn::RegularizedFriction<nldyn::StribeckFriction<>>(
+                            nldyn::StribeckFriction<>(0.3, 0.2, 0.1, 0.1), 0.01));
 
 #define NLDYN_MODEL_CASES(Name, model)                                                          \
   void BM_Eval##Name##_f(benchmark::State& s) { run(s, model, F{}); }                           \
@@ -115,6 +127,9 @@ const nldyn::Duffing<> kDuffing(nldyn::DuffingParameters<double>{1.0, 0.2, 1.0, 
 NLDYN_MODEL_CASES(Pendulum, kPendulum)
 NLDYN_MODEL_CASES(CartPole, kCartPole)
 NLDYN_MODEL_CASES(Duffing, kDuffing)
+NLDYN_MODEL_CASES(CartPoleReduced, kCartPoleReduced)
+NLDYN_MODEL_CASES(MassSpringHardening, kMassSpringHardening)
+NLDYN_MODEL_CASES(MassSpringStribeck, kMassSpringStribeck)
 
 // ---- hand-written plain-double f (and the pendulum's Jacobian) -----------------------------
 

@@ -38,6 +38,10 @@ void check_smooth_derivative(const Law& law, double v, double n) {
   INFO("v = " << v << ", N = " << n);
   CHECK_THAT(law.force_derivative(v, n),
              WithinAbs(expected, 1e-12 * std::max(1.0, std::abs(expected))));
+  // Both at once: the same values bit for bit (MassSpring's f_and_jacobians relies on it).
+  const auto both = law.force_and_derivative(v, n);
+  CHECK(both.force == law.force(v, n));
+  CHECK(both.derivative == law.force_derivative(v, n));
 }
 
 template <class Law>
@@ -49,6 +53,9 @@ void check_slip_derivatives(const Law& law, double v, double n) {
     INFO("v = " << v << ", mode " << nldyn::to_string(mode));
     CHECK_THAT(law.slip_force_derivative(v, n, mode),
                WithinAbs(expected, 1e-12 * std::max(1.0, std::abs(expected))));
+    const auto both = law.slip_force_and_derivative(v, n, mode);
+    CHECK(both.force == law.slip_force(v, n, mode));
+    CHECK(both.derivative == law.slip_force_derivative(v, n, mode));
   }
 }
 

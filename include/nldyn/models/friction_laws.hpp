@@ -9,12 +9,15 @@
 ///
 /// Two kinds, told apart by `static constexpr bool is_switched`:
 ///   - smooth laws (`is_switched == false`): `force(v, N)` and `force_derivative(v, N)`,
-///     smooth in v with force(0, N) = 0. NoFriction, LinearViscousFriction, ViscousFriction
-///     (a user's h(v)) and the regularised dry laws `RegularizedFriction<Law>`.
+///     smooth in v with force(0, N) = 0, and both at once, `force_and_derivative(v, N)`,
+///     which evaluates the law's exp and tanh once for the two (MassSpring::f_and_jacobians).
+///     NoFriction, LinearViscousFriction, ViscousFriction (a user's h(v)) and the regularised dry
+///     laws `RegularizedFriction<Law>`.
 ///   - dry laws (`is_switched == true`), discontinuous at v = 0: the force while slipping in
 ///     a direction, `slip_force(v, N, mode)` with mode slipping_forward or slipping_backward
 ///     (a smooth function of v, extended beyond its own half line so that an integrator may
-///     evaluate it anywhere), its derivative, and `static_limit(N)`, the largest friction the
+///     evaluate it anywhere), its derivative (and both at once, `slip_force_and_derivative`),
+///     and `static_limit(N)`, the largest friction the
 ///     surface can exert on a mass at rest. At v = 0 the friction is set-valued; the model
 ///     (MassSpring::friction_force) resolves it from the other forces. CoulombFriction,
 ///     CoulombViscousFriction, StaticCoulombViscousFriction and StribeckFriction.
@@ -32,6 +35,13 @@
 #include "nldyn/core/scalar_traits.hpp"
 
 namespace nldyn {
+
+/// A friction force [N] and its derivative in the velocity [N s/m], evaluated together.
+template <class Scalar>
+struct FrictionForce {
+  Scalar force;
+  Scalar derivative;
+};
 
 /// The smooth pieces of a model with dry friction. `stuck` means the mass is held at rest by
 /// static friction (x2 = 0 and it stays 0); the slipping modes are the regions x2 > 0 and
@@ -107,6 +117,22 @@ class DryFriction {
     return direction_of<Scalar>(mode) * law.dry_force_derivative(v, normal_force) +
            law.viscous_force_derivative(v);
   }
+  /// slip_force and slip_force_derivative at once, sharing the law's transcendental functions.
+  FrictionForce<Scalar> slip_force_and_derivative(const Scalar& v, const Scalar& normal_force,
+                                                  FrictionMode mode) const {
+    const Derived& law = derived();
+    if (mode == FrictionMode::stuck) return {Scalar(0), Scalar(0)};
+    const Scalar direction = direction_of<Scalar>(mode);
+    const FrictionForce<Scalar> dry = law.dry_force_and_derivative(v, normal_force);
+    return {direction * dry.force + law.viscous_force(v),
+            direction * dry.derivative + law.viscous_force_derivative(v)};
+  }
+  /// D and dD/dv at once. Laws whose D has a transcendental part share it (StribeckFriction).
+  FrictionForce<Scalar> dry_force_and_derivative(const Scalar& v,
+                                                 const Scalar& normal_force) const {
+    const Derived& law = derived();
+    return {law.dry_force(v, normal_force), law.dry_force_derivative(v, normal_force)};
+  }
   /// The friction at a velocity v != 0 [N], slip_force in the direction of v. At v = 0 the
   /// force is set-valued (anything in [-static_limit, static_limit]); this returns 0 there.
   Scalar force(const Scalar& v, const Scalar& normal_force) const {
@@ -138,6 +164,9 @@ struct NoFriction {
   Scalar force_derivative(const Scalar& /*v*/, const Scalar& /*normal_force*/) const {
     return Scalar(0);
   }
+  FrictionForce<Scalar> force_and_derivative(const Scalar& /*v*/, const Scalar& /*n*/) const {
+    return {Scalar(0), Scalar(0)};
+  }
   template <class NewScalar>
   NoFriction<NewScalar> cast() const {
     return {};
@@ -163,6 +192,9 @@ class LinearViscousFriction {
   Scalar force(const Scalar& v, const Scalar& /*normal_force*/) const { return c_ * v; }
   /// c [N s/m].
   Scalar force_derivative(const Scalar& /*v*/, const Scalar& /*normal_force*/) const { return c_; }
+  FrictionForce<Scalar> force_and_derivative(const Scalar& v, const Scalar& /*n*/) const {
+    return {c_ * v, c_};
+  }
   template <class NewScalar>
   LinearViscousFriction<NewScalar> cast() const {
     return LinearViscousFriction<NewScalar>(NewScalar(c_));
@@ -203,6 +235,9 @@ class ViscousFriction {
   /// h'(v) [N s/m].
   Scalar force_derivative(const Scalar& v, const Scalar& /*normal_force*/) const {
     return Scalar(derivative_(v));
+  }
+  FrictionForce<Scalar> force_and_derivative(const Scalar& v, const Scalar& /*n*/) const {
+    return {Scalar(law_(v)), Scalar(derivative_(v))};
   }
   const Law& law() const { return law_; }
   const Derivative& derivative() const { return derivative_; }
@@ -378,15 +413,18 @@ class StribeckFriction : public detail::DryFriction<StribeckFriction<ScalarType>
 
   /// D = N (mu_k + (mu_s - mu_k) exp(-(v / v_s)^2)).
   Scalar dry_force(const Scalar& v, const Scalar& n) const {
-    using std::exp;
-    const Scalar r = v / v_s_;
-    return n * (mu_k_ + (mu_s_ - mu_k_) * exp(-r * r));
+    return dry_force_and_derivative(v, n).force;
   }
   /// dD/dv = -2 N (mu_s - mu_k) exp(-(v / v_s)^2) v / v_s^2.
   Scalar dry_force_derivative(const Scalar& v, const Scalar& n) const {
+    return dry_force_and_derivative(v, n).derivative;
+  }
+  /// D and dD/dv from one exp (the unused one of the two costs a multiplication or two).
+  FrictionForce<Scalar> dry_force_and_derivative(const Scalar& v, const Scalar& n) const {
     using std::exp;
     const Scalar r = v / v_s_;
-    return Scalar(-2) * n * (mu_s_ - mu_k_) * exp(-r * r) * r / v_s_;
+    const Scalar peak = (mu_s_ - mu_k_) * exp(-r * r);
+    return {n * (mu_k_ + peak), Scalar(-2) * n * peak * r / v_s_};
   }
   Scalar viscous_force(const Scalar& v) const { return c_ * v; }
   Scalar viscous_force_derivative(const Scalar& /*v*/) const { return c_; }
@@ -441,10 +479,16 @@ class RegularizedFriction {
   }
   /// (1 - tanh^2) / v_eps D + tanh D' + V' [N s/m].
   Scalar force_derivative(const Scalar& v, const Scalar& n) const {
+    return force_and_derivative(v, n).derivative;
+  }
+  /// force and force_derivative from one tanh and one evaluation of D and D'.
+  FrictionForce<Scalar> force_and_derivative(const Scalar& v, const Scalar& n) const {
     using std::tanh;
     const Scalar t = tanh(v / width_);
-    return (Scalar(1) - t * t) / width_ * law_.dry_force(v, n) +
-           t * law_.dry_force_derivative(v, n) + law_.viscous_force_derivative(v);
+    const FrictionForce<Scalar> dry = law_.dry_force_and_derivative(v, n);
+    return {t * dry.force + law_.viscous_force(v), (Scalar(1) - t * t) / width_ * dry.force +
+                                                       t * dry.derivative +
+                                                       law_.viscous_force_derivative(v)};
   }
 
   template <class NewScalar>

@@ -143,12 +143,12 @@ class MassSpring : public ModelTypes<typename SpringLaw::Scalar, 2, 1> {
       if (x(1) == Scalar(0) && mode != Mode::stuck) e.f = f(x, u);
       return e;
     } else {
-      const Scalar n = normal_force();
+      const auto friction = friction_.force_and_derivative(x(1), normal_force());
       Evaluation e;
       const Scalar& inverse_mass = inverse_mass_;
-      e.f << x(1), (u(0) - spring_.force(x(0)) - friction_.force(x(1), n)) * inverse_mass;
+      e.f << x(1), (u(0) - spring_.force(x(0)) - friction.force) * inverse_mass;
       e.jacobian_x << Scalar(0), Scalar(1), -spring_.force_derivative(x(0)) * inverse_mass,
-          -friction_.force_derivative(x(1), n) * inverse_mass;
+          -friction.derivative * inverse_mass;
       e.jacobian_u << Scalar(0), inverse_mass;
       return e;
     }
@@ -196,10 +196,10 @@ class MassSpring : public ModelTypes<typename SpringLaw::Scalar, 2, 1> {
       e.jacobian_u.setZero();
       return e;
     }
-    const Scalar n = normal_force();
-    e.f << x(1), (u(0) - spring_.force(x(0)) - friction_.slip_force(x(1), n, mode)) * inverse_mass_;
+    const auto friction = friction_.slip_force_and_derivative(x(1), normal_force(), mode);
+    e.f << x(1), (u(0) - spring_.force(x(0)) - friction.force) * inverse_mass_;
     e.jacobian_x << Scalar(0), Scalar(1), -spring_.force_derivative(x(0)) * inverse_mass_,
-        -friction_.slip_force_derivative(x(1), n, mode) * inverse_mass_;
+        -friction.derivative * inverse_mass_;
     e.jacobian_u << Scalar(0), inverse_mass_;
     return e;
   }

@@ -97,11 +97,13 @@ const nldyn::Pendulum<> kPendulum(nldyn::PendulumParameters<double>{1.0, 0.1, 1.
 const nldyn::CartPole<> kCartPole{};
 const nldyn::Duffing<> kDuffing(nldyn::DuffingParameters<double>{1.0, 0.2, 1.0, 0.5});
 const nldyn::CartPoleReduced<> kCartPoleReduced{};
-// Khalil A.2 with a hardening spring and viscous friction (smooth, no transcendental call),
-// and with a softening spring and tanh-regularised Stribeck friction (one exp and one tanh).
-const nldyn::MassSpring<nldyn::HardeningSpring<>, nldyn::LinearViscousFriction<>>
-    kMassSpringHardening({1.0, 9.81}, nldyn::HardeningSpring<>(1.0, 0.5),
-                         nldyn::LinearViscousFriction<>(0.3));
+// Khalil A.2 beyond Duffing's hardening spring with viscous friction: the stick-slip model
+// (A.6), a linear spring with static, Coulomb and viscous friction (f and its Jacobians in
+// the mode that mode_at selects), and a softening spring with tanh-regularised Stribeck
+// friction (one exp and one tanh).
+const nldyn::MassSpring<nldyn::LinearSpring<>, nldyn::StaticCoulombViscousFriction<>>
+    kMassSpringStickSlip({1.0, 9.81}, nldyn::LinearSpring<>(1.0),
+                         nldyn::StaticCoulombViscousFriction<>(0.3, 0.2, 0.1));
 const nldyn::MassSpring<nldyn::SofteningSpring<>,
                         nldyn::RegularizedFriction<nldyn::StribeckFriction<>>>
     kMassSpringStribeck({1.0, 9.81}, nldyn::SofteningSpring<>(1.0, 0.2),
@@ -128,7 +130,7 @@ NLDYN_MODEL_CASES(Pendulum, kPendulum)
 NLDYN_MODEL_CASES(CartPole, kCartPole)
 NLDYN_MODEL_CASES(Duffing, kDuffing)
 NLDYN_MODEL_CASES(CartPoleReduced, kCartPoleReduced)
-NLDYN_MODEL_CASES(MassSpringHardening, kMassSpringHardening)
+NLDYN_MODEL_CASES(MassSpringStickSlip, kMassSpringStickSlip)
 NLDYN_MODEL_CASES(MassSpringStribeck, kMassSpringStribeck)
 
 // ---- hand-written plain-double f (and the pendulum's Jacobian) -----------------------------

@@ -97,7 +97,9 @@ struct IntegrationResult {
   IntegrationStatus status = IntegrationStatus::success;
   /// The time reached: t1 on success; otherwise the last time at which the state was good.
   Scalar t{};
-  /// The state at `t`: finite and, for models with a domain, inside it.
+  /// The state at `t`: finite and, for models with a domain, inside it. After a numerical
+  /// failure it is a point the run could have gone on from: F, where the method evaluates
+  /// it there, is finite too.
   State x;
   /// Where the failure was detected (the end of the step that failed); equal to `t` on
   /// success.

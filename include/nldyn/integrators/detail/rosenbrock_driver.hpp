@@ -7,9 +7,8 @@
 /// same handling of non-finite and out-of-domain trial steps (rejected and retried ten times
 /// smaller, reported at the last good point when the step can shrink no further), the same
 /// statuses, t_eval and events through the method's dense output, and the observer. In
-/// addition it
-/// evaluates dF/dx and dF/dt once per accepted step (kept across rejections) and factorises
-/// W = I / (h gamma) - J once per attempted step.
+/// addition it evaluates dF/dx and dF/dt once per accepted step (kept across rejections) and
+/// factorises W = I / (h gamma) - J once per attempted step.
 
 #include <cmath>
 #include <cstdint>

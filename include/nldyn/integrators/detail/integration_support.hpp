@@ -212,8 +212,10 @@ inline IntegrationStatus underflow_status(Rejection last) {
   return IntegrationStatus::step_size_underflow;
 }
 
-/// The verdict on a rejected adaptive trial step (below), with the retry size in `h`. Kept
-/// out of line: it runs on a small fraction of the steps.
+/// The verdict on a rejected adaptive trial step (a non-finite result or derivative, a
+/// state outside the model's domain, or an error norm above 1), with the retry size in `h`.
+/// Kept out of line: it runs on a small fraction of the steps, and each adaptive loop calls
+/// it from one place (a second call site cost g++ registers in the loop, BENCHMARKS.md).
 template <class System, class State, class Scalar>
 EIGEN_DONT_INLINE Rejection reject_trial_step(const System& system, const State& x_new, bool finite,
                                               const Scalar& err, const Scalar& step,
@@ -233,21 +235,6 @@ EIGEN_DONT_INLINE Rejection reject_trial_step(const System& system, const State&
     controller.after_reject(step, Scalar(10));  // remember the rejection: no growth next
   }
   return verdict;
-}
-
-/// The verdict on an adaptive trial step of size `step` ending at x_new (finite or not)
-/// with error norm `err`: accepted, or rejected with the retry size in `h`. A non-finite or
-/// out-of-domain trial is retried ten times smaller, since a too-large step is the usual
-/// cause; an error above 1 with the controller's step. The test for acceptance is inline
-/// (a call on every step cost the adaptive loop's spills of its live values).
-template <class System, class State, class Scalar>
-EIGEN_ALWAYS_INLINE Rejection judge_trial_step(const System& system, const State& x_new,
-                                               bool finite, const Scalar& err, const Scalar& step,
-                                               PIController<Scalar>& controller,
-                                               IntegrationStatistics& stats, Scalar& h) {
-  // err <= 1 is false for NaN, and err >= 0, so it also says that err is finite.
-  if (finite && err <= Scalar(1) && inside_domain(system, x_new)) return Rejection::none;
-  return reject_trial_step(system, x_new, finite, err, step, controller, stats, h);
 }
 
 /// How an accepted step ended, once events, samples and the observer have seen it.

@@ -102,21 +102,23 @@ IntegrationResult<State> integrate_rosenbrock(
     Method::advance(system, t, x, f0, dfdt, signed_h, lu, u, x_new);
     stats.rhs_evaluations += Method::stage_evaluations;
 
-    const bool finite = all_finite(x_new);
+    bool finite = all_finite(x_new);
     const Scalar err = finite ? Method::error_norm(u, x, x_new, tolerances) : Scalar(0);
-    last_rejection = judge_trial_step(system, x_new, finite, err, step, controller, stats, h);
-    if (last_rejection != Rejection::none) continue;
+    // err <= 1 is false for NaN, and err >= 0, so it also says that err is finite.
+    bool accepted = finite && err <= Scalar(1) && inside_domain(system, x_new);
     // F at the new point starts the next step (Rosenbrock methods are not FSAL). Where it is
     // not finite the integration could not go on from x_new: the step is rejected like one
-    // whose result is not finite, as in the explicit adaptive loop.
-    if (!trial.last) {
+    // whose result is not finite. One rejection call site, as in the explicit adaptive loop.
+    if (accepted && !trial.last) {
       f_new = system(t_new, x_new);
       ++stats.rhs_evaluations;
-      if (!all_finite(f_new)) {
-        last_rejection = reject_trial_step(system, x_new, false, err, step, controller, stats, h);
-        continue;
-      }
+      finite = accepted = all_finite(f_new);
     }
+    if (!accepted) {
+      last_rejection = reject_trial_step(system, x_new, finite, err, step, controller, stats, h);
+      continue;
+    }
+    last_rejection = Rejection::none;
 
     ++stats.accepted_steps;
     auto state_at = [&](const Scalar& ts) -> State {

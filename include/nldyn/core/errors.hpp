@@ -60,13 +60,26 @@ std::string describe(const Name& what) {
   }
 }
 
+/// A function that only runs when a check fails (it builds the message and throws): out of
+/// line and laid out away from the caller, so that a passing check costs one test.
+#if defined(__GNUC__) || defined(__clang__)
+#define NLDYN_DETAIL_COLD __attribute__((noinline, cold))
+#else
+#define NLDYN_DETAIL_COLD
+#endif
+
+/// Throws std::invalid_argument for `what` = `value` breaking `rule`.
+template <class Name, class Scalar>
+[[noreturn]] NLDYN_DETAIL_COLD void throw_invalid(const Name& what, const Scalar& value,
+                                                  const char* rule) {
+  throw std::invalid_argument(describe(what) + " = " + format_value(value) +
+                              " is invalid: it must be " + rule);
+}
+
 /// Throws unless `ok`; `what` is e.g. "nldyn::Pendulum: parameter b (friction coefficient)".
 template <class Name, class Scalar>
-void require(bool ok, const Name& what, const Scalar& value, const char* rule) {
-  if (!ok) {
-    throw std::invalid_argument(describe(what) + " = " + format_value(value) +
-                                " is invalid: it must be " + rule);
-  }
+inline void require(bool ok, const Name& what, const Scalar& value, const char* rule) {
+  if (!ok) throw_invalid(what, value, rule);
 }
 
 template <class Name, class Scalar>

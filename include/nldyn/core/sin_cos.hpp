@@ -12,6 +12,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include "nldyn/core/always_inline.hpp"
+
 namespace nldyn {
 
 template <class Scalar>
@@ -23,7 +25,7 @@ struct SinCos {
 /// {sin(angle), cos(angle)}; for double, float and long double with glibc the same values
 /// as std::sin and std::cos (glibc's sincos shares their algorithm).
 template <class Scalar>
-SinCos<Scalar> sin_cos(const Scalar& angle) {
+NLDYN_ALWAYS_INLINE SinCos<Scalar> sin_cos(const Scalar& angle) {
 #if defined(__GLIBC__) && defined(_GNU_SOURCE)
   if constexpr (std::is_same_v<Scalar, double>) {
     SinCos<double> result;

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "nldyn/core/always_inline.hpp"
 #include "nldyn/core/equilibrium.hpp"
 #include "nldyn/core/fixed_capacity_list.hpp"
 #include "nldyn/core/model_types.hpp"
@@ -158,7 +159,7 @@ class CartPole : public ParameterizedModelTypes<ScalarType, 4, 1, 6> {
   }
 
   /// x' = f(x, u), Khalil (A.41)-(A.44).
-  State f(const State& x, const Input& u) const {
+  NLDYN_ALWAYS_INLINE State f(const State& x, const Input& u) const {
     const Terms t = terms(x, u);
     return State(x(1), t.theta_acceleration, x(3), t.cart_acceleration);
   }
@@ -375,7 +376,7 @@ class CartPole : public ParameterizedModelTypes<ScalarType, 4, 1, 6> {
     jacobian(3, 3) = I * dq_dv * inverse_delta;
   }
 
-  Terms terms(const State& x, const Input& u) const {
+  NLDYN_ALWAYS_INLINE Terms terms(const State& x, const Input& u) const {
     const Scalar& g = parameters_.gravity;
     Terms t;
     const auto angle = sin_cos(x(0));

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 
+#include "nldyn/core/always_inline.hpp"
 #include "nldyn/core/equilibrium.hpp"
 #include "nldyn/core/errors.hpp"
 #include "nldyn/core/fixed_capacity_list.hpp"
@@ -160,7 +161,7 @@ class CartPoleReduced : public ParameterizedModelTypes<ScalarType, 2, 1, 4> {
   }
 
   /// x' = f(x, u): x2' = m L (g sin x1 - u cos x1) / (J + m L^2).
-  State f(const State& x, const Input& u) const {
+  NLDYN_ALWAYS_INLINE State f(const State& x, const Input& u) const {
     const auto [s, c] = sin_cos(x(0));
     return State(x(1), mass_length_ * (parameters_.gravity * s - u(0) * c) / inertia_about_pivot_);
   }

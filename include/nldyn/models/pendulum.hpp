@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 
+#include "nldyn/core/always_inline.hpp"
 #include "nldyn/core/equilibrium.hpp"
 #include "nldyn/core/errors.hpp"
 #include "nldyn/core/fixed_capacity_list.hpp"
@@ -142,7 +143,7 @@ class Pendulum : public ParameterizedModelTypes<ScalarType, 2, 1, 3> {
   }
 
   /// x' = f(x, u), Khalil (A.2).
-  State f(const State& x, const Input& u) const {
+  NLDYN_ALWAYS_INLINE State f(const State& x, const Input& u) const {
     using std::sin;
     const auto& p = parameters_;
     return State(x(1), -p.a * sin(x(0)) - p.b * x(1) + p.c * u(0));

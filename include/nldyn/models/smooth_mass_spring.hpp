@@ -5,6 +5,7 @@
 /// The mass-spring model with a smooth friction law, Khalil section A.2 (Duffing's equation
 /// (A.5) is one case): a smooth right-hand side with isolated equilibria.
 
+#include "nldyn/core/always_inline.hpp"
 #include "nldyn/core/fixed_capacity_list.hpp"
 #include "nldyn/models/detail/mass_spring_base.hpp"
 
@@ -45,7 +46,7 @@ class SmoothMassSpring : public detail::MassSpringBase<SmoothMassSpring, SpringL
 
   /// x' = f(x, u) = (x2, [u - g(x1) - F_f(x2)] / m). Precondition for a softening spring:
   /// in_domain(x) (see f_checked).
-  State f(const State& x, const Input& u) const {
+  NLDYN_ALWAYS_INLINE State f(const State& x, const Input& u) const {
     return State(x(1),
                  (u(0) - this->spring_.force(x(0)) - friction_force(x, u)) * this->inverse_mass_);
   }

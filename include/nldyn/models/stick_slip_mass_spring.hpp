@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "nldyn/core/always_inline.hpp"
 #include "nldyn/core/fixed_capacity_list.hpp"
 #include "nldyn/models/detail/dry_friction.hpp"
 #include "nldyn/models/detail/mass_spring_base.hpp"
@@ -60,7 +61,7 @@ class StickSlipMassSpring
   /// x2 = 0 as `friction_force` documents. A stuck mass gets f = (0, 0) exactly; one breaking
   /// away accelerates against the static level. Precondition for a softening spring:
   /// in_domain(x) (see f_checked).
-  State f(const State& x, const Input& u) const {
+  NLDYN_ALWAYS_INLINE State f(const State& x, const Input& u) const {
     return State(x(1),
                  (u(0) - this->spring_.force(x(0)) - friction_force(x, u)) * this->inverse_mass_);
   }
@@ -105,7 +106,7 @@ class StickSlipMassSpring
   ///   - slipping_forward / slipping_backward: (x2, [u - g(x1) - slip_force(x2, N, mode)] / m),
   ///     the slip branch of the friction law continued smoothly across x2 = 0;
   ///   - stuck: (0, 0), the mass held at rest (its constraint x2 = 0 is kept exactly).
-  State f(const State& x, const Input& u, Mode mode) const {
+  NLDYN_ALWAYS_INLINE State f(const State& x, const Input& u, Mode mode) const {
     if (mode == Mode::stuck) return State::Zero();
     return State(x(1), (u(0) - this->spring_.force(x(0)) -
                         this->friction_.slip_force(x(1), this->normal_force(), mode)) *

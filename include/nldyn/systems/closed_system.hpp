@@ -22,6 +22,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "nldyn/core/always_inline.hpp"
 #include "nldyn/core/model_traits.hpp"
 
 namespace nldyn {
@@ -29,7 +30,7 @@ namespace nldyn {
 namespace detail {
 // Lets a single-input model take a plain scalar where it expects an Input vector.
 template <class Input, class Value>
-Input as_input(Value&& value) {
+NLDYN_ALWAYS_INLINE Input as_input(Value&& value) {
   if constexpr (std::is_convertible_v<Value, typename Input::Scalar>) {
     static_assert(Input::RowsAtCompileTime == 1,
                   "a scalar input value is only accepted by a model with one input");
@@ -47,7 +48,7 @@ template <class Input>
 struct ConstantInput {
   Input u;
   template <class Scalar, class State>
-  const Input& operator()(const Scalar& /*t*/, const State& /*x*/) const {
+  NLDYN_ALWAYS_INLINE const Input& operator()(const Scalar& /*t*/, const State& /*x*/) const {
     return u;
   }
   static constexpr bool depends_on_state = false;
@@ -59,7 +60,7 @@ template <class Input, class Signal>
 struct SignalInput {
   Signal signal;
   template <class Scalar, class State>
-  Input operator()(const Scalar& t, const State& /*x*/) const {
+  NLDYN_ALWAYS_INLINE Input operator()(const Scalar& t, const State& /*x*/) const {
     return detail::as_input<Input>(signal(t));
   }
   /// du/dt, when the signal offers `derivative(t)` (e.g. CosineSignal).
@@ -77,7 +78,7 @@ template <class Input, class Law>
 struct FeedbackInput {
   Law law;
   template <class Scalar, class State>
-  Input operator()(const Scalar& t, const State& x) const {
+  NLDYN_ALWAYS_INLINE Input operator()(const Scalar& t, const State& x) const {
     return detail::as_input<Input>(law(t, x));
   }
   static constexpr bool depends_on_state = true;
@@ -131,8 +132,10 @@ class ClosedSystem : public detail::MechanicalStructureOf<Model> {
 
   ClosedSystem(Model model, InputLaw input) : model_(std::move(model)), input_(std::move(input)) {}
 
-  /// F(t, x) = f(x, u(t, x)).
-  State operator()(const Scalar& t, const State& x) const { return model_.f(x, input_(t, x)); }
+  /// F(t, x) = f(x, u(t, x)); inline wherever a stage calls it (core/always_inline.hpp).
+  NLDYN_ALWAYS_INLINE State operator()(const Scalar& t, const State& x) const {
+    return model_.f(x, input_(t, x));
+  }
 
   /// The input u(t, x) that the closed system applies.
   Input input(const Scalar& t, const State& x) const { return input_(t, x); }

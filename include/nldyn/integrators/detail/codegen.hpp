@@ -18,19 +18,24 @@
 ///   second call site cost g++ registers in the loop.
 /// - NLDYN_DETAIL_UNLIKELY: a failure test inside a step (a non-finite pivot) is laid out off
 ///   the hot path.
+/// - per-call checks (closed-loop use calls integrate once per dt): the argument checks are
+///   one inline test each, with their messages built in NLDYN_DETAIL_COLD functions
+///   (core/errors.hpp).
+/// - NLDYN_ALWAYS_INLINE on the models' f and the closed system (core/always_inline.hpp):
+///   the model's f is inlined into every stage whatever else the unit instantiates.
 
 #include <type_traits>
 
 #include <Eigen/Core>
 
+#include "nldyn/core/always_inline.hpp"
 #include "nldyn/core/scalar_traits.hpp"
 
+#define NLDYN_DETAIL_ALWAYS_INLINE NLDYN_ALWAYS_INLINE
 #if defined(__GNUC__) || defined(__clang__)
-#define NLDYN_DETAIL_ALWAYS_INLINE __attribute__((always_inline)) inline
 #define NLDYN_DETAIL_INLINE_LAMBDA __attribute__((always_inline))
 #define NLDYN_DETAIL_UNLIKELY(condition) __builtin_expect(static_cast<bool>(condition), 0)
 #else
-#define NLDYN_DETAIL_ALWAYS_INLINE inline
 #define NLDYN_DETAIL_INLINE_LAMBDA
 #define NLDYN_DETAIL_UNLIKELY(condition) static_cast<bool>(condition)
 #endif

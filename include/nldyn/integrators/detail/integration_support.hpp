@@ -14,6 +14,7 @@
 #include "nldyn/core/errors.hpp"
 #include "nldyn/core/scalar_traits.hpp"
 #include "nldyn/integrators/control/step_size_control.hpp"
+#include "nldyn/integrators/detail/codegen.hpp"
 #include "nldyn/integrators/detail/domain.hpp"
 #include "nldyn/integrators/integrate_options.hpp"
 #include "nldyn/integrators/integration_result.hpp"
@@ -105,7 +106,8 @@ EIGEN_DONT_INLINE Rejection reject_trial_step(const System& system, const State&
 /// The rounding of t1 - t0 is relative to max(|t0|, |t1|), not to the span: one step of
 /// 1e-3 at t = 1e4 has a span 1e-9 off in relative terms.
 template <class Scalar>
-std::int64_t fixed_step_count(const Scalar& t0, const Scalar& t1, const Scalar& dt) {
+NLDYN_DETAIL_ALWAYS_INLINE std::int64_t fixed_step_count(const Scalar& t0, const Scalar& t1,
+                                                         const Scalar& dt) {
   using Real = real_scalar_t<Scalar>;
   using std::abs;
   const Real span = abs(value_of(t1) - value_of(t0));

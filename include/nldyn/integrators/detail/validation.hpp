@@ -26,10 +26,10 @@ void require_plain_state() {
   static_assert(State::ColsAtCompileTime == 1, "the state must be an Eigen column vector");
 }
 
+/// The slow path of validate_interval: names the first non-finite argument.
 template <class State>
-void validate_interval(const typename State::Scalar& t0, const typename State::Scalar& t1,
-                       const State& x0) {
-  if (is_finite(t0) && is_finite(t1) && finite_state(x0)) return;  // one test per call
+NLDYN_DETAIL_COLD void reject_interval(const typename State::Scalar& t0,
+                                       const typename State::Scalar& t1, const State& x0) {
   require_finite("nldyn::integrate: t0 (initial time)", t0);
   require_finite("nldyn::integrate: t1 (final time)", t1);
   for (Eigen::Index i = 0; i < x0.size(); ++i) {
@@ -38,9 +38,20 @@ void validate_interval(const typename State::Scalar& t0, const typename State::S
   }
 }
 
-/// Checks that t_eval lies in [t0, t1] and is monotone in the direction of integration.
+/// t0, t1 and x0 are finite: one test inline per call, the messages out of line.
+template <class State>
+NLDYN_DETAIL_ALWAYS_INLINE void validate_interval(const typename State::Scalar& t0,
+                                                  const typename State::Scalar& t1,
+                                                  const State& x0) {
+  if (NLDYN_DETAIL_UNLIKELY(!(is_finite(t0) && is_finite(t1) && finite_state(x0)))) {
+    reject_interval(t0, t1, x0);
+  }
+}
+
+/// The checks of a non-empty t_eval (validate_t_eval).
 template <class Scalar>
-void validate_t_eval(const IntegrateOptions<Scalar>& options, const Scalar& t0, const Scalar& t1) {
+void validate_t_eval_times(const IntegrateOptions<Scalar>& options, const Scalar& t0,
+                           const Scalar& t1) {
   const auto lo = value_of(t0 < t1 ? t0 : t1);
   const auto hi = value_of(t0 < t1 ? t1 : t0);
   const bool forward = t1 >= t0;
@@ -55,6 +66,14 @@ void validate_t_eval(const IntegrateOptions<Scalar>& options, const Scalar& t0, 
               "monotone in the direction of integration");
     }
   }
+}
+
+/// Checks that t_eval lies in [t0, t1] and is monotone in the direction of integration; an
+/// empty t_eval (closed-loop use, one call per dt) costs one test.
+template <class Scalar>
+NLDYN_DETAIL_ALWAYS_INLINE void validate_t_eval(const IntegrateOptions<Scalar>& options,
+                                                const Scalar& t0, const Scalar& t1) {
+  if (!options.t_eval.empty()) validate_t_eval_times(options, t0, t1);
 }
 
 /// The step limit, which every method reads: max_steps > 0.

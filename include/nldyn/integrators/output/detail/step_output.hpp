@@ -65,21 +65,15 @@ class OutputTimes {
   std::size_t next_ = 0;
 };
 
-/// What every driver does at the initial point: check the model's domain, record it (as a
-/// step and as a requested sample at t0), and show it to the observer. Returns false when
-/// the integration ends there, with the status set. `expected_steps` sizes the recording.
-template <class System, class State, class Observer>
-bool start_at_initial_point(IntegrationResult<State>& result, const System& system,
-                            const IntegrateOptions<typename State::Scalar>& options,
-                            OutputTimes<typename State::Scalar>& output_times, Observer& observer,
-                            std::size_t expected_steps) {
+/// Records the initial point as a step and as a requested sample at t0.
+template <class State>
+void record_initial_point(IntegrationResult<State>& result,
+                          const IntegrateOptions<typename State::Scalar>& options,
+                          OutputTimes<typename State::Scalar>& output_times,
+                          std::size_t expected_steps) {
   using Scalar = typename State::Scalar;
   const Scalar t0 = result.t;
   const State x0 = result.x;
-  if (!inside_domain(system, x0)) {
-    result.status = IntegrationStatus::domain_left;
-    return false;
-  }
   // At most max_steps steps are taken, whatever the span asks for (up to 2^53 fixed steps).
   const auto step_limit = static_cast<std::size_t>(options.max_steps > 0 ? options.max_steps : 0);
   if (options.record_steps) result.trajectory.reserve(std::min(expected_steps, step_limit) + 1);
@@ -90,7 +84,27 @@ bool start_at_initial_point(IntegrationResult<State>& result, const System& syst
   if (output_times.pending()) {
     output_times.record_within(t0, result.trajectory, [&](const Scalar&) { return x0; });
   }
-  if (!notify(observer, t0, x0)) {
+}
+
+/// What every driver does at the initial point: check the model's domain, record it (as a
+/// step and as a requested sample at t0), and show it to the observer. Returns false when
+/// the integration ends there, with the status set. `expected_steps` sizes the recording.
+/// Inline, with the recording out of line: a closed loop calls integrate once per dt, with
+/// nothing to record.
+template <class System, class State, class Observer>
+NLDYN_DETAIL_ALWAYS_INLINE bool start_at_initial_point(
+    IntegrationResult<State>& result, const System& system,
+    const IntegrateOptions<typename State::Scalar>& options,
+    OutputTimes<typename State::Scalar>& output_times, Observer& observer,
+    std::size_t expected_steps) {
+  if (!inside_domain(system, result.x)) {
+    result.status = IntegrationStatus::domain_left;
+    return false;
+  }
+  if (options.record_steps || output_times.pending()) {
+    record_initial_point(result, options, output_times, expected_steps);
+  }
+  if (!notify(observer, result.t, result.x)) {
     result.status = IntegrationStatus::stopped_by_observer;
     return false;
   }

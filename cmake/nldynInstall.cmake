@@ -11,6 +11,9 @@ install(TARGETS nldyn EXPORT nldynTargets)
 if(TARGET nldyn_batch)
   install(TARGETS nldyn_batch EXPORT nldynTargets)
 endif()
+if(TARGET nldyn_mpi)
+  install(TARGETS nldyn_mpi EXPORT nldynTargets)
+endif()
 install(EXPORT nldynTargets
   NAMESPACE nldyn::
   DESTINATION "${NLDYN_INSTALL_CMAKEDIR}")

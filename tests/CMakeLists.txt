@@ -93,6 +93,27 @@ if(TARGET nldyn::batch)
   target_link_libraries(batch_test PRIVATE nldyn::batch)
 endif()
 
+# The MPI layer (include/nldyn/parallel), built when MPI is found: one program run under
+# `mpirun -np 1`, `mpirun -np 2` and as a plain binary (MPI's singleton init). It has its own
+# main (MPI around Catch2), so it is registered as three tests, not case by case.
+if(TARGET nldyn::mpi)
+  add_executable(mpi_ensemble_test parallel/mpi_ensemble_test.cpp)
+  target_link_libraries(mpi_ensemble_test PRIVATE nldyn::mpi Catch2::Catch2 Threads::Threads)
+  target_include_directories(mpi_ensemble_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  nldyn_set_warnings(mpi_ensemble_test)
+  nldyn_add_mpi_test(mpi_ensemble_test.plain 0 $<TARGET_FILE:mpi_ensemble_test>)
+  nldyn_add_mpi_test(mpi_ensemble_test.np1 1 $<TARGET_FILE:mpi_ensemble_test>)
+  nldyn_add_mpi_test(mpi_ensemble_test.np2 2 $<TARGET_FILE:mpi_ensemble_test>)
+  set_tests_properties(mpi_ensemble_test.plain mpi_ensemble_test.np1 mpi_ensemble_test.np2
+                       PROPERTIES LABELS "unit;mpi")
+  # The round trip of a chunk request (BENCHMARKS.md section 10), smoke-run with 2 ranks.
+  add_executable(mpi_chunk_latency parallel/mpi_chunk_latency.cpp)
+  target_link_libraries(mpi_chunk_latency PRIVATE MPI::MPI_CXX)
+  nldyn_set_warnings(mpi_chunk_latency)
+  nldyn_add_mpi_test(mpi_chunk_latency.np2 2 $<TARGET_FILE:mpi_chunk_latency> 200)
+  set_tests_properties(mpi_chunk_latency.np2 PROPERTIES LABELS "unit;mpi")
+endif()
+
 # Boost.Odeint interop (include/nldyn/interop/odeint.hpp), built when Boost's headers are found.
 find_package(Boost 1.70 CONFIG QUIET)
 if(Boost_FOUND)
@@ -117,6 +138,9 @@ if(NLDYN_CHECK_HEADERS)
   if(NOT TARGET nldyn::batch)  # the batch layer's headers need xsimd
     list(FILTER nldyn_public_headers EXCLUDE REGEX "^nldyn/(batch|rl)(/|\\.hpp$)")
   endif()
+  if(NOT TARGET nldyn::mpi)  # the MPI layer's headers need mpi.h
+    list(FILTER nldyn_public_headers EXCLUDE REGEX "^nldyn/(parallel/|mpi\\.hpp$)")
+  endif()
   set(self_contained_sources "")
   foreach(header IN LISTS nldyn_public_headers)
     string(MAKE_C_IDENTIFIER "${header}" stem)
@@ -128,6 +152,9 @@ if(NLDYN_CHECK_HEADERS)
   target_link_libraries(nldyn_self_contained_headers PRIVATE nldyn::nldyn)
   if(TARGET nldyn::batch)
     target_link_libraries(nldyn_self_contained_headers PRIVATE nldyn::batch)
+  endif()
+  if(TARGET nldyn::mpi)
+    target_link_libraries(nldyn_self_contained_headers PRIVATE nldyn::mpi)
   endif()
   nldyn_set_warnings(nldyn_self_contained_headers)
 endif()

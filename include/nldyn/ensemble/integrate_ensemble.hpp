@@ -134,6 +134,18 @@ class ProgressReporter {
   std::int64_t last_done_ = 0;
 };
 
+/// Member i's integration, the one every ensemble layer runs (threads here, MPI ranks in
+/// nldyn/parallel/): `integrate` of `build(i)` with the member's own options or the shared
+/// ones, and a fresh copy of the event set (event callbacks may keep state).
+template <class Method, class Build, class Scalar, class... Events>
+auto integrate_member(const Method& method, const Build& build, std::int64_t i, const Scalar& t0,
+                      const Scalar& t1, const IntegrateOptions<Scalar>& options,
+                      const Events&... events) {
+  auto problem = build(i);
+  const IntegrateOptions<Scalar>& member_options = problem.options ? *problem.options : options;
+  return integrate(method, problem.system, problem.x0, t0, t1, member_options, Events(events)...);
+}
+
 /// Runs every member through `integrate` and `store(i, result)` on the pool.
 template <class Result, class Method, class Build, class Scalar, class Store, class... Events>
 std::vector<Result> run_ensemble(ThreadPool& pool, const Method& method, std::int64_t members,
@@ -163,13 +175,8 @@ std::vector<Result> run_ensemble(ThreadPool& pool, const Method& method, std::in
     for (std::int64_t i = begin; i < end; ++i) {
       if (i > first_error.load(std::memory_order_relaxed)) break;
       try {
-        auto problem = build(i);
-        const IntegrateOptions<Scalar>& member_options =
-            problem.options ? *problem.options : options;
-        // Each member gets its own copy of the event set: event callbacks may keep state.
         store(results[static_cast<std::size_t>(i)],
-              integrate(method, problem.system, problem.x0, t0, t1, member_options,
-                        Events(events)...));
+              integrate_member(method, build, i, t0, t1, options, events...));
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (i < first_error.load(std::memory_order_relaxed)) {

@@ -575,13 +575,16 @@ def check_parameter_identification(directory):
             fail(f"{case}: the cost does not decrease at every accepted iteration")
 
 
-def check_cart_pole_basin(directory):
-    rows = read_csv(directory, "cart_pole_basin.csv",
+def check_basin_file(directory, name, limited, odd):
+    """The basin map in `name`: complete, consistent, mirror-symmetric; with the force limit
+    (limited) the fast-falling far states are lost. Returns {(theta0, omega0): stabilised}."""
+    rows = read_csv(directory, name,
                     ["theta0", "omega0", "outcome", "stabilised", "t_end", "final_norm",
                      "accepted_steps"])
     n = round(math.sqrt(len(rows)))
-    if n * n != len(rows) or n % 2 == 0 or n < 21:
-        fail(f"cart_pole_basin.csv has {len(rows)} rows: not an odd square grid of >= 21 x 21")
+    if n * n != len(rows) or (odd and n % 2 == 0) or n < 21:
+        kind = "an odd" if odd else "a"
+        fail(f"{name} has {len(rows)} rows: not {kind} square grid of >= 21 x 21")
     theta, omega = numbers(rows, "theta0"), numbers(rows, "omega0")
     t_end, norm = numbers(rows, "t_end"), numbers(rows, "final_norm")
     horizon = max(t_end)
@@ -590,32 +593,51 @@ def check_cart_pole_basin(directory):
         settled = r["stabilised"] == "1"
         grid[(round(th, 6), round(om, 6))] = settled
         if settled and not (r["outcome"] == "stabilised" and t == horizon and x < 1e-3):
-            fail(f"({th}, {om}) is marked stabilised but ends at t = {t} with |x| = {x}")
+            fail(f"{name}: ({th}, {om}) is marked stabilised but ends at t = {t} with |x| = {x}")
         if r["outcome"] == "fell" and not t < horizon:
-            fail(f"({th}, {om}) fell but its run reached the horizon")
+            fail(f"{name}: ({th}, {om}) fell but its run reached the horizon")
         if r["outcome"] == "failed":
-            fail(f"the integration from ({th}, {om}) failed numerically")
+            fail(f"{name}: the integration from ({th}, {om}) failed numerically")
     # The closed loop is odd, f(-x) = -f(x), and so is the grid: the map is symmetric
     # under (theta0, omega0) -> (-theta0, -omega0), exactly (IEEE negation is exact).
     for (th, om), settled in grid.items():
         mirror = grid.get((round(-th, 6) + 0.0, round(-om, 6) + 0.0))
         if mirror is None:
-            fail(f"the grid has no mirror point of ({th}, {om})")
+            fail(f"{name}: the grid has no mirror point of ({th}, {om})")
         if mirror != settled:
-            fail(f"({th}, {om}) and its mirror image are classified differently")
+            fail(f"{name}: ({th}, {om}) and its mirror image are classified differently")
     # Near upright the regulator works: every state within 0.2 rad and 0.5 rad/s is stabilised
     # (the linearised closed loop is stable and the force stays below the limit there).
     near = [s for (th, om), s in grid.items() if abs(th) <= 0.2 and abs(om) <= 0.5]
     if not near or not all(near):
-        fail("a state near upright is not stabilised")
-    # Tilted more than 1.2 rad and falling further at more than 3 rad/s: 10 N cannot catch
-    # it (the pole's angular momentum about the pivot grows faster than the force can remove).
-    far = [s for (th, om), s in grid.items() if abs(th) >= 1.2 and th * om >= 3 * abs(th)]
-    if not far or any(far):
-        fail("a state tilted beyond 1.2 rad and falling fast is reported stabilised")
+        fail(f"{name}: a state near upright is not stabilised")
+    if limited:
+        # Tilted more than 1.2 rad and falling further at more than 3 rad/s: 10 N cannot catch
+        # it (the pole's angular momentum about the pivot grows faster than the force can
+        # remove).
+        far = [s for (th, om), s in grid.items() if abs(th) >= 1.2 and th * om >= 3 * abs(th)]
+        if not far or any(far):
+            fail(f"{name}: a state tilted beyond 1.2 rad and falling fast is reported stabilised")
     fraction = sum(grid.values()) / len(grid)
     if not 0.05 < fraction < 0.95:
-        fail(f"{100 * fraction:.1f}% of the grid is stabilised: the map shows no boundary")
+        fail(f"{name}: {100 * fraction:.1f}% of the grid is stabilised: the map shows no boundary")
+    return grid
+
+
+def check_cart_pole_basin(directory):
+    check_basin_file(directory, "cart_pole_basin.csv", limited=True, odd=True)
+
+
+def check_cart_pole_basin_mpi(directory):
+    limited = check_basin_file(directory, "cart_pole_basin_mpi.csv", limited=True, odd=False)
+    free = check_basin_file(directory, "cart_pole_basin_mpi_unlimited.csv", limited=False,
+                            odd=False)
+    if limited.keys() != free.keys():
+        fail("the limited and unlimited grids differ")
+    # The limit only removes force: the unlimited regulator, whose force is the limited one's
+    # wherever |K x| <= 10 N, stabilises strictly more of the grid.
+    if not sum(free.values()) > sum(limited.values()):
+        fail("without the force limit the regulator stabilises no more initial states")
 
 
 def duffing_harmonic_balance(m, c, k, a, w, force):
@@ -633,11 +655,11 @@ def duffing_harmonic_balance(m, c, k, a, w, force):
     return math.sqrt(low)
 
 
-def check_duffing_bifurcation(directory):
-    info = read_csv(directory, "duffing_bifurcation_period.csv",
+def check_duffing_bifurcation(directory, stem="duffing_bifurcation"):
+    info = read_csv(directory, f"{stem}_period.csv",
                     ["amplitude", "period", "status", "mass", "damping", "stiffness",
                      "nonlinearity", "frequency"])
-    rows = read_csv(directory, "duffing_bifurcation.csv", ["amplitude", "sample", "y", "v"])
+    rows = read_csv(directory, f"{stem}.csv", ["amplitude", "sample", "y", "v"])
     m, c, k, a, w = (float(info[0][name])
                      for name in ("mass", "damping", "stiffness", "nonlinearity", "frequency"))
     samples = defaultdict(list)
@@ -699,6 +721,8 @@ CHECKS = {
     "double_pendulum": check_double_pendulum,
     "cart_pole_basin": check_cart_pole_basin,
     "duffing_bifurcation": check_duffing_bifurcation,
+    "cart_pole_basin_mpi": check_cart_pole_basin_mpi,
+    "duffing_bifurcation_mpi": lambda d: check_duffing_bifurcation(d, "duffing_bifurcation_mpi"),
 }
 
 if __name__ == "__main__":

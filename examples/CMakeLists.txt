@@ -126,6 +126,15 @@ if(NOT NLDYN_PLOT_PYTHON)
 endif()
 if(NLDYN_PLOT_PYTHON)
   set(figure_dir "${NLDYN_EXAMPLE_OUTPUT_DIR}/figures")
+  # The MPI examples at their figure sizes, as plain binaries (one rank, all cores); for the
+  # timed runs of BENCHMARKS.md run them under mpirun.
+  set(mpi_figures "")
+  set(mpi_examples "")
+  if(TARGET nldyn::mpi)
+    set(mpi_figures COMMAND duffing_bifurcation_mpi "${figure_dir}" 2000
+                    COMMAND cart_pole_basin_mpi "${figure_dir}" 512)
+    set(mpi_examples duffing_bifurcation_mpi cart_pole_basin_mpi)
+  endif()
   add_custom_target(figures
     COMMAND "${CMAKE_COMMAND}" -E make_directory "${figure_dir}"
     COMMAND pendulum_phase_portrait "${figure_dir}"
@@ -140,11 +149,12 @@ if(NLDYN_PLOT_PYTHON)
     COMMAND parameter_identification "${figure_dir}"
     COMMAND cart_pole_basin "${figure_dir}" 201
     COMMAND duffing_bifurcation "${figure_dir}" 1201
+    ${mpi_figures}
     COMMAND "${NLDYN_PLOT_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/plot.py" "${figure_dir}"
             "${PROJECT_SOURCE_DIR}/docs/images"
     DEPENDS pendulum_phase_portrait cart_pole_free cart_pole_lqr integrator_comparison duffing
             stick_slip double_pendulum cart_pole_swing_up pendulum_ekf parameter_identification
-            cart_pole_basin duffing_bifurcation
+            cart_pole_basin duffing_bifurcation ${mpi_examples}
     COMMENT "Running the examples and drawing their figures into docs/images"
     VERBATIM)
 endif()

@@ -611,8 +611,8 @@ def cart_pole_basin(data, figures):
     plt.close(fig)
 
 
-def duffing_bifurcation(data, figures):
-    samples, periods = data / "duffing_bifurcation.csv", data / "duffing_bifurcation_period.csv"
+def duffing_bifurcation(data, figures, stem="duffing_bifurcation", how="ensemble members"):
+    samples, periods = data / f"{stem}.csv", data / f"{stem}_period.csv"
     if not (samples.exists() and periods.exists()):
         return
     rows = read(samples)
@@ -631,15 +631,44 @@ def duffing_bifurcation(data, figures):
     ax.set_xlabel("forcing amplitude A [N]")
     ax.set_ylabel("y at t = 2πn/w [m]")
     ax.set_title(f"Duffing bifurcation diagram: y'' + {c:g}y' + {k:g}y + {k * a * a:g}y³ = "
-                 f"A cos({w:g}t), {len(info)} ensemble members")
+                 f"A cos({w:g}t), {len(info)} {how}")
     ax.grid(alpha=0.3)
     ax.legend(loc="upper left", fontsize=8)
     fig.tight_layout()
-    fig.savefig(figures / "duffing_bifurcation.png", dpi=DPI)
+    fig.savefig(figures / f"{stem}.png", dpi=DPI)
     plt.close(fig)
 
 
-FIGURES += [cart_pole_basin, duffing_bifurcation]
+def duffing_bifurcation_mpi(data, figures):
+    duffing_bifurcation(data, figures, "duffing_bifurcation_mpi", "amplitudes over MPI ranks")
+
+
+def cart_pole_basin_mpi(data, figures):
+    paths = [data / "cart_pole_basin_mpi.csv", data / "cart_pole_basin_mpi_unlimited.csv"]
+    if not all(p.exists() for p in paths):
+        return
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), sharey=True)
+    for ax, path, title in zip(axes, paths, ["|F| <= 10 N", "no force limit"]):
+        rows = read(path)
+        theta, omega = column(rows, "theta0"), column(rows, "omega0")
+        n = int(round(np.sqrt(len(rows))))
+        stabilised = np.array([int(r["stabilised"]) for r in rows]).reshape(n, n)
+        extent = [theta.min(), theta.max(), omega.min(), omega.max()]
+        ax.imshow(stabilised, origin="lower", extent=extent, aspect="auto", cmap="Blues",
+                  vmin=-0.3, vmax=1.2, interpolation="nearest")
+        ax.set_title(f"LQR basin, {title}: {100 * stabilised.mean():.1f}% stabilised "
+                     f"({n} x {n})", fontsize=10)
+        ax.set_xlabel("initial tilt theta0 [rad] (cart at rest)")
+        ax.plot([0], [0], "r+", ms=10)
+    axes[0].set_ylabel("initial tilt rate omega0 [rad/s]")
+    fig.suptitle("Cart-pole LQR basins of attraction, one MPI sweep of "
+                 f"{2 * n * n} members", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(figures / "cart_pole_basin_mpi.png", dpi=DPI)
+    plt.close(fig)
+
+
+FIGURES += [cart_pole_basin, duffing_bifurcation, cart_pole_basin_mpi, duffing_bifurcation_mpi]
 
 if __name__ == "__main__":
     if len(sys.argv) != 3:

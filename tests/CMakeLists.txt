@@ -112,6 +112,12 @@ if(TARGET nldyn::mpi)
   nldyn_set_warnings(mpi_chunk_latency)
   nldyn_add_mpi_test(mpi_chunk_latency.np2 2 $<TARGET_FILE:mpi_chunk_latency> 200)
   set_tests_properties(mpi_chunk_latency.np2 PROPERTIES LABELS "unit;mpi")
+  # The MPI examples' cost per member and its spread (BENCHMARKS.md section 10); not a test,
+  # and not built by default: `cmake --build <Release dir> --target sweep_member_cost`.
+  add_executable(sweep_member_cost EXCLUDE_FROM_ALL parallel/sweep_member_cost.cpp)
+  target_link_libraries(sweep_member_cost PRIVATE nldyn::nldyn)
+  target_include_directories(sweep_member_cost PRIVATE "${PROJECT_SOURCE_DIR}/examples")
+  nldyn_set_warnings(sweep_member_cost)
 endif()
 
 # Boost.Odeint interop (include/nldyn/interop/odeint.hpp), built when Boost's headers are found.

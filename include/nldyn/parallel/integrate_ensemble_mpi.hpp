@@ -46,11 +46,14 @@
 /// of magnitude near separatrices, so ranks ask rank 0 for chunks of member indices on demand
 /// (MPI point-to-point) instead of taking static blocks. Each worker keeps two requests in
 /// flight, so the next chunk is already there when it finishes one: the round trip is hidden
-/// behind a chunk's work. On the small rank counts of a workstation or a few nodes a rank 0
-/// that only dispatched would waste a large share of the machine (half of it on two ranks),
-/// so rank 0 computes as well: its chunks run on a compute thread (with the rank's thread
-/// pool) while the thread that initialised MPI serves requests, probing without blocking and
-/// sleeping between probes (10 to 200 microseconds), so that serving costs little CPU. Only
+/// behind a chunk's work. A worker's results travel with its next request; rank 0 answers a
+/// request as soon as it sees it and receives the results without blocking, so neither side
+/// waits for the other's progress (a large message may need the sender's next MPI call to
+/// finish, which comes only after its next chunk). On the small rank counts of a workstation or a
+/// few nodes a rank 0 that only dispatched would waste a large share of the machine (half of it on
+/// two ranks), so rank 0 computes as well: its chunks run on a compute thread (with the rank's
+/// thread pool) while the thread that initialised MPI serves requests, probing without blocking and
+/// sleeping between probes (10 to 1000 microseconds), so that serving costs little CPU. Only
 /// that thread calls MPI, so MPI_THREAD_FUNNELED suffices and is all that is asked for
 /// (MpiEnvironment); when MPI provides less, each rank runs one thread and rank 0 of a job of
 /// several ranks only serves.
@@ -87,10 +90,13 @@
 
 namespace nldyn {
 
-/// The members per request when MpiEnsembleOptions::chunk_size is 0: about 16 requests per
-/// rank and thread for load balance, between 1 and 64 members per thread.
+/// The members per request when MpiEnsembleOptions::chunk_size is 0: about 64 requests per
+/// rank and thread, so that the last chunks, whose end no rank can share, are a small part of
+/// the sweep; between 1 and 64 members per thread, so that a request of cheap members still
+/// carries work worth its message (BENCHMARKS.md section 10 derives the chunk size that keeps
+/// communication below 1 % of the work).
 inline std::int64_t mpi_chunk_size(std::int64_t pending, int ranks, int threads) {
-  const std::int64_t per_thread = pending / (16 * std::int64_t{ranks} * threads);
+  const std::int64_t per_thread = pending / (64 * std::int64_t{ranks} * threads);
   return threads * std::clamp<std::int64_t>(per_thread, 1, 64);
 }
 
@@ -313,6 +319,7 @@ auto integrate_ensemble_mpi(const Method& method, std::int64_t members, const Bu
   MPI_Query_thread(&provided);
   const bool threads_allowed = provided >= MPI_THREAD_FUNNELED;
   const int threads = threads_allowed ? detail::mpi_threads_per_rank(mpi.local.threads, comm) : 1;
+  out.threads = threads;
   const std::int64_t task =
       mpi.local.chunk_size > 0 ? mpi.local.chunk_size : ensemble_chunk_size(sizeof(Member));
   ThreadPool pool(threads);
@@ -450,48 +457,68 @@ auto integrate_ensemble_mpi(const Method& method, std::int64_t members, const Bu
     try {
       std::vector<std::int64_t> received(static_cast<std::size_t>(out.ranks), 0);
       std::vector<std::int64_t> assigned(static_cast<std::size_t>(out.ranks), 0);
+      // Results on their way in: a worker's message is answered with its next chunk as soon as
+      // it is matched, and received without blocking (its data may need the sender's progress,
+      // which comes when the sender next calls MPI, after its current chunk).
+      struct Incoming {
+        MPI_Request request = MPI_REQUEST_NULL;
+        int source = 0;
+        std::vector<char> bytes;
+      };
+      std::deque<Incoming> incoming;
       std::deque<std::pair<MPI_Request, std::vector<std::int64_t>>> replies;
-      std::vector<char> message;
       Member member;
       auto pause = std::chrono::microseconds(10);
       for (;;) {
         bool busy = false;
         int arrived = 0;
+        MPI_Message matched = MPI_MESSAGE_NULL;
         MPI_Status status;
-        MPI_Iprobe(MPI_ANY_SOURCE, detail::kSweepRequestTag, comm, &arrived, &status);
+        MPI_Improbe(MPI_ANY_SOURCE, detail::kSweepRequestTag, comm, &arrived, &matched, &status);
         if (arrived) {
           busy = true;
           const int source = status.MPI_SOURCE;
           int size = 0;
           MPI_Get_count(&status, MPI_CHAR, &size);
-          message.resize(static_cast<std::size_t>(size));
-          MPI_Recv(message.data(), size, MPI_CHAR, source, detail::kSweepRequestTag, comm,
-                   MPI_STATUS_IGNORE);
-          ++received[static_cast<std::size_t>(source)];
+          Incoming& in = incoming.emplace_back();
+          in.source = source;
+          in.bytes.resize(static_cast<std::size_t>(size));
+          MPI_Imrecv(in.bytes.data(), size, MPI_CHAR, &matched, &in.request);
+          const auto [begin, end] = dispatch.claim();
+          auto& reply = replies.emplace_back(
+              MPI_REQUEST_NULL,
+              std::vector<std::int64_t>(pending.begin() + static_cast<std::ptrdiff_t>(begin),
+                                        pending.begin() + static_cast<std::ptrdiff_t>(end)));
+          MPI_Isend(reply.second.data(), static_cast<int>(reply.second.size()), MPI_INT64_T, source,
+                    detail::kSweepWorkTag, comm, &reply.first);
+          if (begin != end) ++assigned[static_cast<std::size_t>(source)];
+        }
+        for (auto in = incoming.begin(); in != incoming.end();) {
+          int complete = 0;
+          MPI_Test(&in->request, &complete, MPI_STATUS_IGNORE);
+          if (!complete) {
+            ++in;
+            continue;
+          }
+          busy = true;
+          const std::vector<char>& message = in->bytes;
           std::size_t pos = 0;
           std::int64_t index = 0;
           std::int64_t count = 0;
           while (pos < message.size()) {
             if (!Codec::read(message.data(), message.size(), pos, members, index, member,
-                             "a message from rank " + std::to_string(source))) {
-              throw std::runtime_error("a message from rank " + std::to_string(source) +
+                             "a message from rank " + std::to_string(in->source))) {
+              throw std::runtime_error("a message from rank " + std::to_string(in->source) +
                                        " ends inside an entry");
             }
             out.members[static_cast<std::size_t>(index)] = std::move(member);
             ++count;
           }
           if (writer) writer->append(message);
-          out.members_per_rank[static_cast<std::size_t>(source)] += count;
+          ++received[static_cast<std::size_t>(in->source)];
+          out.members_per_rank[static_cast<std::size_t>(in->source)] += count;
           progress.add(count);
-          const auto [begin, end] = dispatch.claim();
-          replies.emplace_back(
-              MPI_REQUEST_NULL,
-              std::vector<std::int64_t>(pending.begin() + static_cast<std::ptrdiff_t>(begin),
-                                        pending.begin() + static_cast<std::ptrdiff_t>(end)));
-          auto& reply = replies.back();
-          MPI_Isend(reply.second.data(), static_cast<int>(reply.second.size()), MPI_INT64_T, source,
-                    detail::kSweepWorkTag, comm, &reply.first);
-          if (begin != end) ++assigned[static_cast<std::size_t>(source)];
+          in = incoming.erase(in);
         }
         for (;;) {
           std::pair<std::size_t, std::size_t> done;
@@ -526,7 +553,7 @@ auto integrate_ensemble_mpi(const Method& method, std::int64_t members, const Bu
           pause = std::chrono::microseconds(10);
         } else {
           std::this_thread::sleep_for(pause);
-          pause = std::min(2 * pause, std::chrono::microseconds(200));
+          pause = std::min(2 * pause, std::chrono::microseconds(1000));
         }
       }
       for (auto& reply : replies) MPI_Wait(&reply.first, MPI_STATUS_IGNORE);

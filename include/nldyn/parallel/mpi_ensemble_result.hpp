@@ -18,6 +18,7 @@ template <class State, class Record>
 struct MpiEnsembleResult {
   int rank = 0;
   int ranks = 1;
+  int threads = 1;  ///< threads per rank the sweep ran (MpiEnsembleOptions::local.threads resolved)
   /// Rank 0: member i's fate, outcome and record at index i. Other ranks: empty.
   std::vector<SweepMember<State, Record>> members;
   std::int64_t restored = 0;  ///< rank 0: members read from the results file

@@ -26,7 +26,8 @@ enum class MemberFate : std::uint32_t {
 template <class State, class Record>
 struct SweepMember {
   MemberFate fate = MemberFate::not_run;
-  FinalOutcome<State> outcome;
+  /// Zero state and counts until the member is computed (never uninitialised memory).
+  FinalOutcome<State> outcome{IntegrationStatus::success, {}, State(State::Zero()), {}, {}};
   Record record{};
   std::string error;  ///< the exception's what(), for fate == threw
 };

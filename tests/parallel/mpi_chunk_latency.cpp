@@ -2,8 +2,9 @@
 // The round trip of a sweep's chunk request between two ranks (an input to the scaling model
 // of BENCHMARKS.md section 10): rank 1 sends a request carrying a chunk's results, rank 0
 // answers with the next chunk's member indices, as integrate_ensemble_mpi does. Rank 0 waits
-// the way the sweep's dispatcher does (a blocking probe for "polling", or probes without
-// blocking between short sleeps for "sleeping").
+// either in a blocking probe ("polling": the transport's own latency) or as the sweep's
+// dispatcher does, probing without blocking between sleeps of 50 us doubling to 1 ms
+// ("sleeping": the delay a worker would see without requests in flight).
 //
 // Usage: mpirun -np 2 mpi_chunk_latency [round-trips] (default 2000). Prints, for results
 // messages of 0, 1 KiB, 16 KiB and 64 KiB, the median and 90th-percentile round trip.
@@ -58,12 +59,12 @@ int main(int argc, char** argv) {
           MPI_Status status;
           if (sleeping) {
             int arrived = 0;
-            auto pause = std::chrono::microseconds(10);
+            auto pause = std::chrono::microseconds(50);
             for (;;) {
               MPI_Iprobe(1, 1, MPI_COMM_WORLD, &arrived, &status);
               if (arrived) break;
               std::this_thread::sleep_for(pause);
-              pause = std::min(2 * pause, std::chrono::microseconds(200));
+              pause = std::min(2 * pause, std::chrono::microseconds(1000));
             }
           } else {
             MPI_Probe(1, 1, MPI_COMM_WORLD, &status);

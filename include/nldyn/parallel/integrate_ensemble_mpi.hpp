@@ -44,19 +44,19 @@
 ///
 /// Work distribution and why rank 0 computes too. Adaptive members differ in cost by orders
 /// of magnitude near separatrices, so ranks ask rank 0 for chunks of member indices on demand
-/// (MPI point-to-point) instead of taking static blocks. Each worker keeps two requests in
-/// flight, so the next chunk is already there when it finishes one: the round trip is hidden
-/// behind a chunk's work. A worker's results travel with its next request; rank 0 answers a
-/// request as soon as it sees it and receives the results without blocking, so neither side
-/// waits for the other's progress (a large message may need the sender's next MPI call to
-/// finish, which comes only after its next chunk). On the small rank counts of a workstation or a
-/// few nodes a rank 0 that only dispatched would waste a large share of the machine (half of it on
-/// two ranks), so rank 0 computes as well: its chunks run on a compute thread (with the rank's
-/// thread pool) while the thread that initialised MPI serves requests, probing without blocking and
-/// sleeping between probes (10 to 1000 microseconds), so that serving costs little CPU. Only
-/// that thread calls MPI, so MPI_THREAD_FUNNELED suffices and is all that is asked for
-/// (MpiEnvironment); when MPI provides less, each rank runs one thread and rank 0 of a job of
-/// several ranks only serves.
+/// (MPI point-to-point) instead of taking static blocks. Each worker keeps three requests in
+/// flight, so the next chunk is already there when it finishes one: the round trip, and rank
+/// 0's delay in answering on a loaded node, are hidden behind a chunk's work. A worker's results
+/// travel with its next request; rank 0 answers a request as soon as it sees it and receives the
+/// results without blocking, so neither side waits for the other's progress (a large message may
+/// need the sender's next MPI call to finish, which comes only after its next chunk). On the small
+/// rank counts of a workstation or a few nodes a rank 0 that only dispatched would waste a large
+/// share of the machine (half of it on two ranks), so rank 0 computes as well: its chunks run on a
+/// compute thread (with the rank's thread pool) while the thread that initialised MPI serves
+/// requests, probing without blocking and sleeping between probes (50 to 1000 microseconds), so
+/// that serving costs little CPU. Only that thread calls MPI, so MPI_THREAD_FUNNELED suffices and
+/// is all that is asked for (MpiEnvironment); when MPI provides less, each rank runs one thread and
+/// rank 0 of a job of several ranks only serves.
 
 #include <mpi.h>
 
@@ -90,21 +90,22 @@
 
 namespace nldyn {
 
-/// The members per request when MpiEnsembleOptions::chunk_size is 0: about 64 requests per
-/// rank and thread, so that the last chunks, whose end no rank can share, are a small part of
-/// the sweep; between 1 and 64 members per thread, so that a request of cheap members still
-/// carries work worth its message (BENCHMARKS.md section 10 derives the chunk size that keeps
-/// communication below 1 % of the work).
-inline std::int64_t mpi_chunk_size(std::int64_t pending, int ranks, int threads) {
-  const std::int64_t per_thread = pending / (64 * std::int64_t{ranks} * threads);
-  return threads * std::clamp<std::int64_t>(per_thread, 1, 64);
+/// The members per request when MpiEnsembleOptions::chunk_size is 0, recomputed at each
+/// request from the members not yet handed out ("guided" self-scheduling): an eighth of an
+/// even share per rank and thread, between 1 and 256 members per thread. Early requests are
+/// large, so that a request of cheap members carries work worth its message; the last ones
+/// hold one member per thread, so that the ranks finish together (BENCHMARKS.md section 10
+/// derives both bounds).
+inline std::int64_t mpi_chunk_size(std::int64_t remaining, int ranks, int threads) {
+  const std::int64_t per_thread = remaining / (8 * std::int64_t{ranks} * threads);
+  return threads * std::clamp<std::int64_t>(per_thread, 1, 256);
 }
 
 namespace detail {
 
 constexpr int kSweepRequestTag = 1;  // worker -> 0: a finished chunk's entries (or none), a request
 constexpr int kSweepWorkTag = 2;     // 0 -> worker: member indices; none means no more work
-constexpr int kSweepPrefetch = 2;    // requests each worker keeps in flight
+constexpr int kSweepPrefetch = 3;    // requests each worker keeps in flight
 
 /// A duplicate of the user's communicator, freed on scope exit.
 class SweepCommunicator {
@@ -240,12 +241,17 @@ void run_sweep_chunk(ThreadPool& pool, std::int64_t task, const std::int64_t* in
 }
 
 /// Hands out chunks of rank 0's pending members, to rank 0's compute thread and to the
-/// workers' requests, at most `max_chunks` (< 0: all).
+/// workers' requests, at most `max_chunks` (< 0: all): `chunk` members each, or for chunk 0
+/// mpi_chunk_size of what is left.
 class SweepDispatch {
  public:
-  SweepDispatch(const std::vector<std::int64_t>& pending, std::int64_t chunk,
-                std::int64_t max_chunks)
-      : pending_(pending), chunk_(chunk), max_chunks_(max_chunks) {}
+  SweepDispatch(const std::vector<std::int64_t>& pending, std::int64_t chunk, int ranks,
+                int threads, std::int64_t max_chunks)
+      : pending_(pending),
+        chunk_(chunk),
+        ranks_(ranks),
+        threads_(threads),
+        max_chunks_(max_chunks) {}
 
   /// The next chunk as positions [begin, end) in the pending list; begin == end: none left.
   std::pair<std::size_t, std::size_t> claim() {
@@ -254,7 +260,11 @@ class SweepDispatch {
       return {0, 0};
     }
     const std::size_t begin = next_;
-    next_ = std::min(pending_.size(), begin + static_cast<std::size_t>(chunk_));
+    const std::int64_t size =
+        chunk_ > 0
+            ? chunk_
+            : mpi_chunk_size(static_cast<std::int64_t>(pending_.size() - begin), ranks_, threads_);
+    next_ = std::min(pending_.size(), begin + static_cast<std::size_t>(size));
     ++handed_;
     return {begin, next_};
   }
@@ -262,6 +272,8 @@ class SweepDispatch {
  private:
   const std::vector<std::int64_t>& pending_;
   std::int64_t chunk_;
+  int ranks_;
+  int threads_;
   std::int64_t max_chunks_;
   std::mutex mutex_;
   std::size_t next_ = 0;
@@ -401,9 +413,7 @@ auto integrate_ensemble_mpi(const Method& method, std::int64_t members, const Bu
   out.members_per_rank.assign(static_cast<std::size_t>(out.ranks), 0);
 
   const auto pending_count = static_cast<std::int64_t>(pending.size());
-  const std::int64_t chunk =
-      mpi.chunk_size > 0 ? mpi.chunk_size : mpi_chunk_size(pending_count, out.ranks, threads);
-  detail::SweepDispatch dispatch(pending, chunk, mpi.max_chunks);
+  detail::SweepDispatch dispatch(pending, mpi.chunk_size, out.ranks, threads, mpi.max_chunks);
   detail::ProgressReporter progress(mpi.local, pending_count);
   const auto slot_of = [&](std::size_t begin) {
     return [&out, &pending, begin](std::int64_t k) -> Member& {
@@ -468,7 +478,7 @@ auto integrate_ensemble_mpi(const Method& method, std::int64_t members, const Bu
       std::deque<Incoming> incoming;
       std::deque<std::pair<MPI_Request, std::vector<std::int64_t>>> replies;
       Member member;
-      auto pause = std::chrono::microseconds(10);
+      auto pause = std::chrono::microseconds(50);
       for (;;) {
         bool busy = false;
         int arrived = 0;
@@ -550,7 +560,7 @@ auto integrate_ensemble_mpi(const Method& method, std::int64_t members, const Bu
           continue;
         }
         if (busy) {
-          pause = std::chrono::microseconds(10);
+          pause = std::chrono::microseconds(50);
         } else {
           std::this_thread::sleep_for(pause);
           pause = std::min(2 * pause, std::chrono::microseconds(1000));

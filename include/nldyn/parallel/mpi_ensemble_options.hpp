@@ -19,12 +19,14 @@ struct MpiEnsembleOptions {
   /// The ranks taking part (the sweep communicates on a duplicate of it, so its messages
   /// never meet the program's own). Every rank of it must call the sweep.
   MPI_Comm communicator = MPI_COMM_WORLD;
-  /// Members per request to rank 0; 0 chooses it (mpi_chunk_size).
+  /// Members per request to rank 0; 0 chooses it per request, shrinking as the sweep ends
+  /// (mpi_chunk_size).
   std::int64_t chunk_size = 0;
   /// The threads inside each rank: `local.threads` per rank (0: the node's hardware threads
-  /// divided among the ranks on that node), `local.chunk_size` members per thread task
-  /// within a request. `local.progress` is called on rank 0 with the members done across all
-  /// ranks in this run (restored members not counted).
+  /// divided among the ranks on that node; the launcher must give each rank that many cores:
+  /// Open MPI binds a rank to one core unless told `--map-by slot:PE=n` or `--bind-to none`),
+  /// `local.chunk_size` members per thread task within a request. `local.progress` is called on
+  /// rank 0 with the members done across all ranks in this run (restored members not counted).
   EnsembleOptions local;
   /// Where rank 0 writes each member's entry as it arrives (sweep_file.hpp); empty: no file.
   std::string results_file;

@@ -500,6 +500,36 @@ TEST_CASE("An entry reads back bit for bit, NaN payloads and the message include
   CHECK(std::signbit(b.outcome.failure_time));
 }
 
+TEST_CASE("README: an ensemble over MPI", "[mpi][docs]") {
+  // README's "Ensembles over MPI" code, on an 11 x 11 grid instead of 101 x 101.
+  const auto pendulum = nldyn::unforced(nldyn::Pendulum<>({1.0, 0.5, 1.0}));
+  auto member = [&](std::int64_t i) {
+    const double theta = -3.0 + 0.6 * static_cast<double>(i % 11);
+    const double omega = -3.0 + 0.6 * static_cast<double>(i / 11);
+    return nldyn::ensemble_problem(pendulum, nldyn::Pendulum<>::State(theta, omega));
+  };
+  nldyn::IntegrateOptions<> options;
+  auto steps = [](const nldyn::IntegrationResult<nldyn::Pendulum<>::State>& r) {
+    return r.statistics.accepted_steps;
+  };
+  nldyn::MpiEnsembleOptions sweep;
+  sweep.results_file = scratch("basin.bin");
+  sweep.resume = true;
+  const auto result = nldyn::integrate_ensemble_mpi(nldyn::DormandPrince54{}, 11 * 11, member, 0.0,
+                                                    30.0, options, steps, sweep);
+  if (result.root()) {
+    const auto ends = nldyn::integrate_ensemble_final(nldyn::DormandPrince54{}, 11 * 11, member,
+                                                      0.0, 30.0, options);
+    for (std::size_t i = 0; i < ends.size(); ++i) {
+      const auto& m = result.members[i];
+      CHECK(m.fate == nldyn::MemberFate::computed);
+      CHECK(m.record == ends[i].statistics.accepted_steps);
+      CHECK((m.outcome.status == ends[i].status && m.outcome.t == ends[i].t &&
+             m.outcome.x == ends[i].x));
+    }
+  }
+}
+
 int main(int argc, char** argv) {
   const nldyn::MpiEnvironment mpi(argc, argv);
   const int result = Catch::Session().run(argc, argv);

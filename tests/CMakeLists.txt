@@ -104,8 +104,11 @@ if(TARGET nldyn::mpi)
   nldyn_add_mpi_test(mpi_ensemble_test.plain 0 $<TARGET_FILE:mpi_ensemble_test>)
   nldyn_add_mpi_test(mpi_ensemble_test.np1 1 $<TARGET_FILE:mpi_ensemble_test>)
   nldyn_add_mpi_test(mpi_ensemble_test.np2 2 $<TARGET_FILE:mpi_ensemble_test>)
+  # MPI without thread support: one thread per rank, rank 0 only serves.
+  nldyn_add_mpi_test(mpi_ensemble_test.np2.thread_single 2 $<TARGET_FILE:mpi_ensemble_test>
+                     --mpi-thread-single)
   set_tests_properties(mpi_ensemble_test.plain mpi_ensemble_test.np1 mpi_ensemble_test.np2
-                       PROPERTIES LABELS "unit;mpi")
+                       mpi_ensemble_test.np2.thread_single PROPERTIES LABELS "unit;mpi")
   # The round trip of a chunk request (BENCHMARKS.md section 10), smoke-run with 2 ranks.
   add_executable(mpi_chunk_latency parallel/mpi_chunk_latency.cpp)
   target_link_libraries(mpi_chunk_latency PRIVATE MPI::MPI_CXX)

@@ -22,6 +22,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -41,6 +42,10 @@ constexpr std::int64_t kMembers = 37;  // not a multiple of any chunk size, thre
 constexpr int kSamples = 8;
 
 const nldyn::Duffing<> kDuffing(nldyn::DuffingParameters<>{1.0, 0.15, 1.0, 1.0});
+
+// Set by --mpi-thread-single: MPI initialised with MPI_THREAD_SINGLE, where the sweep runs one
+// thread per rank and rank 0 of several ranks only serves.
+bool thread_single = false;
 
 int rank() {
   int r = 0;
@@ -163,6 +168,8 @@ TEST_CASE(
       }
       REQUIRE(sweep.members.size() == static_cast<std::size_t>(kMembers));
       CHECK(sweep.complete());
+      CHECK(sweep.threads == (thread_single ? 1 : threads));
+      if (thread_single && ranks > 1) CHECK(sweep.members_per_rank[0] == 0);
       CHECK(sweep.computed == kMembers);
       CHECK(sweep.restored == 0);
       std::int64_t total = 0;
@@ -531,7 +538,24 @@ TEST_CASE("README: an ensemble over MPI", "[mpi][docs]") {
 }
 
 int main(int argc, char** argv) {
-  const nldyn::MpiEnvironment mpi(argc, argv);
+  // --mpi-thread-single (consumed here, not passed to Catch): initialise MPI without thread
+  // support, to test the sweep's single-threaded fallback.
+  std::vector<char*> args(argv, argv + argc);
+  for (auto it = args.begin(); it != args.end(); ++it) {
+    if (std::string(*it) == "--mpi-thread-single") {
+      thread_single = true;
+      args.erase(it);
+      break;
+    }
+  }
+  argc = static_cast<int>(args.size());
+  argv = args.data();
+  const nldyn::MpiEnvironment mpi(argc, argv,
+                                  thread_single ? MPI_THREAD_SINGLE : MPI_THREAD_FUNNELED);
+  if (thread_single && mpi.thread_support() >= MPI_THREAD_FUNNELED) {
+    if (mpi.root()) std::fprintf(stderr, "MPI provided threads though asked for none\n");
+    return 1;
+  }
   const int result = Catch::Session().run(argc, argv);
   // Every rank's verdict: a failure on any rank fails the program on rank 0 too.
   int failed = result != 0;

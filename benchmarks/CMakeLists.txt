@@ -58,8 +58,26 @@ function(nldyn_add_benchmark name)
   endif()
 endfunction()
 
+# The fastest scalar plain RK4 loop: benchmark_support.hpp's plain loop compiled without the
+# loop and SLP vectorisers (g++ -O2 -march=native packs the cart-pole's state into ymm
+# registers, which makes that loop slower). Compiled once, linked where it is timed or counted.
+add_library(nldyn_bench_plain_scalar OBJECT plain_scalar_rk4.cpp)
+target_link_libraries(nldyn_bench_plain_scalar PRIVATE nldyn::nldyn)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(nldyn_bench_plain_scalar PRIVATE -fno-tree-vectorize -fno-tree-slp-vectorize)
+elseif(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  target_compile_options(nldyn_bench_plain_scalar PRIVATE -fno-vectorize -fno-slp-vectorize)
+endif()
+nldyn_set_warnings(nldyn_bench_plain_scalar)
+
 nldyn_add_benchmark(nldyn_model_evaluation_benchmark SOURCES model_evaluation_benchmark.cpp)
-nldyn_add_benchmark(nldyn_fixed_step_benchmark SOURCES fixed_step_benchmark.cpp)
+nldyn_add_benchmark(nldyn_fixed_step_benchmark SOURCES fixed_step_benchmark.cpp
+                    LIBRARIES nldyn_bench_plain_scalar)
+# The same cases in a unit that also instantiates every method on both models (issue 24):
+# run.sh times both builds, report.py gives many-methods / own unit per case.
+nldyn_add_benchmark(nldyn_fixed_step_benchmark_many_methods SOURCES fixed_step_benchmark.cpp
+                    LIBRARIES nldyn_bench_plain_scalar)
+target_compile_definitions(nldyn_fixed_step_benchmark_many_methods PRIVATE NLDYN_BENCH_MANY_METHODS=1)
 nldyn_add_benchmark(nldyn_allocation_benchmark SOURCES allocation_benchmark.cpp)
 nldyn_add_benchmark(nldyn_discrete_benchmark SOURCES discrete_benchmark.cpp)
 nldyn_add_benchmark(nldyn_ensemble_benchmark SOURCES ensemble_benchmark.cpp
@@ -67,6 +85,8 @@ nldyn_add_benchmark(nldyn_ensemble_benchmark SOURCES ensemble_benchmark.cpp
 # The exact pendulum solution needs Boost.Math's Jacobi elliptic functions.
 if(Boost_FOUND)
   nldyn_add_benchmark(nldyn_adaptive_benchmark SOURCES adaptive_benchmark.cpp)
+  nldyn_add_benchmark(nldyn_adaptive_benchmark_many_methods SOURCES adaptive_benchmark.cpp)
+  target_compile_definitions(nldyn_adaptive_benchmark_many_methods PRIVATE NLDYN_BENCH_MANY_METHODS=1)
   # Controller settings against the work-precision targets (counts, not times).
   nldyn_add_benchmark(nldyn_controller_sweep SOURCES controller_sweep.cpp NO_SMOKE_TEST
                       NOT_GOOGLE_BENCHMARK)
@@ -107,7 +127,8 @@ add_test(NAME nldyn_stiff_test_set COMMAND nldyn_stiff_test_set --quick)
 set_tests_properties(nldyn_stiff_test_set PROPERTIES LABELS benchmark)
 
 # The kernels that callgrind.sh counts instructions of; smoke-tested with a few steps.
-nldyn_add_benchmark(nldyn_rk4_kernels SOURCES rk4_kernels.cpp NO_SMOKE_TEST NOT_GOOGLE_BENCHMARK)
+nldyn_add_benchmark(nldyn_rk4_kernels SOURCES rk4_kernels.cpp NO_SMOKE_TEST NOT_GOOGLE_BENCHMARK
+                    LIBRARIES nldyn_bench_plain_scalar)
 add_test(NAME nldyn_rk4_kernels COMMAND nldyn_rk4_kernels pendulum_nldyn 100)
 set_tests_properties(nldyn_rk4_kernels PROPERTIES LABELS benchmark)
 

@@ -16,6 +16,12 @@
 #include "adaptive_support.hpp"
 #include "benchmark_support.hpp"
 
+// The many-methods build (nldyn_adaptive_benchmark_many_methods) times the same cases in a
+// unit that also instantiates every method on the pendulum and the cart-pole.
+#if NLDYN_BENCH_MANY_METHODS
+#include "many_methods.hpp"
+#endif
+
 #if NLDYN_BENCH_HAVE_ODEINT
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/generation.hpp>

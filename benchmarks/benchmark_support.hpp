@@ -121,8 +121,10 @@ inline std::array<double, 4> cart_pole_x0() { return {kCartPoleTheta0, 0.0, 0.0,
 // ---- hand-written RK4 ----------------------------------------------------------------------
 
 /// One classic RK4 step in plain doubles, every component written out by the compiler's full
-/// unrolling of the constant-trip loops (the reference "plain loop").
-template <class Rhs, std::size_t N>
+/// unrolling of the constant-trip loops (the reference "plain loop"). `Unit` is a type local
+/// to a translation unit compiled with other flags (plain_scalar_rk4.cpp): it makes that
+/// unit's instantiations its own, so that the linker cannot merge them with another unit's.
+template <class Rhs, std::size_t N, class Unit = void>
 inline void plain_rk4_step(const Rhs& rhs, std::array<double, N>& x, double h) {
   std::array<double, N> k1, k2, k3, k4, y;
   const double half = 0.5 * h;
@@ -137,12 +139,21 @@ inline void plain_rk4_step(const Rhs& rhs, std::array<double, N>& x, double h) {
   for (std::size_t i = 0; i < N; ++i) x[i] += sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
 }
 
-template <class Rhs, std::size_t N>
+template <class Rhs, std::size_t N, class Unit = void>
 NLDYN_BENCH_NOINLINE std::array<double, N> plain_rk4(const Rhs& rhs, std::array<double, N> x,
                                                      double h, std::int64_t steps) {
-  for (std::int64_t step = 0; step < steps; ++step) plain_rk4_step(rhs, x, h);
+  for (std::int64_t step = 0; step < steps; ++step) plain_rk4_step<Rhs, N, Unit>(rhs, x, h);
   return x;
 }
+
+/// plain_rk4 compiled without the compilers' auto-vectorisation (plain_scalar_rk4.cpp, built
+/// with -fno-tree-vectorize -fno-tree-slp-vectorize or -fno-vectorize -fno-slp-vectorize):
+/// with -march=native, g++ packs the cart-pole's four-component state of plain_rk4 into ymm
+/// registers, which costs more than it saves; the "/ plain" ratios use the faster of the two.
+std::array<double, 2> plain_scalar_rk4(const PlainPendulum& rhs, std::array<double, 2> x, double h,
+                                       std::int64_t steps);
+std::array<double, 4> plain_scalar_rk4(const PlainCartPole& rhs, std::array<double, 4> x, double h,
+                                       std::int64_t steps);
 
 /// The same RK4 written naively on Eigen fixed-size vectors (what a user of Eigen would write;
 /// shown to explain why nldyn does not do this internally).

@@ -2,7 +2,8 @@
 // Fixed-step RK4, 10^6 steps of dt = 1e-3: the frictionless pendulum from theta0 = 2.5 and the
 // cart-pole from theta0 = 0.1 with F = 0. nldyn::RungeKutta4 against a hand-written
 // plain-double loop with the same arithmetic, the same loop on Eigen vectors, and
-// Boost.Odeint's runge_kutta4 and runge_kutta4_classic on std::array. The counter "steps"
+// Boost.Odeint's runge_kutta4 and runge_kutta4_classic on std::array, and nldyn as a closed
+// loop steps it (one integrate call per dt, the ClosedLoopStepper). The counter "steps"
 // lets the report divide the time per iteration into ns/step; "x0_final" is the final angle,
 // so a reader can see that every variant computed the same thing.
 #include <array>
@@ -14,7 +15,10 @@
 
 #include "benchmark_support.hpp"
 
-#if NLDYN_BENCH_HAVE_ODEINT
+// The many-methods build (nldyn_fixed_step_benchmark_many_methods) times the same cases in a
+// unit that also instantiates every method on both models, as an application's unit would.
+#if NLDYN_BENCH_MANY_METHODS
+#include "many_methods.hpp"
 #endif
 
 namespace {
@@ -121,26 +125,55 @@ BENCHMARK(BM_Rk4CartPole_nldyn_stepper)->Unit(benchmark::kMillisecond);
 
 // ---- plain loops ---------------------------------------------------------------------------
 
-template <class Rhs, std::size_t N>
-void run_plain(benchmark::State& state, const Rhs& rhs, const std::array<double, N>& x0) {
+// `plain`: the loop of benchmark_support.hpp compiled in this unit, with this unit's flags
+// (the compilers may vectorise it); `plain_scalar`: the same loop compiled without
+// auto-vectorisation in plain_scalar_rk4.cpp.
+template <class Rhs, std::size_t N, class Run>
+void run_plain(benchmark::State& state, const Rhs& rhs, const std::array<double, N>& x0, Run run) {
   double angle = 0.0;
   for (auto _ : state) {
-    auto x = nldyn::bench::plain_rk4(rhs, x0, kFixedStep, kFixedSteps);
+    auto x = run(rhs, x0, kFixedStep, kFixedSteps);
     benchmark::DoNotOptimize(x);
     angle = x[0];
   }
   report(state, angle);
 }
 
+template <class Rhs, std::size_t N>
+std::array<double, N> plain_in_this_unit(const Rhs& rhs, const std::array<double, N>& x0, double h,
+                                         std::int64_t steps) {
+  return nldyn::bench::plain_rk4(rhs, x0, h, steps);
+}
+
+template <class Rhs, std::size_t N>
+std::array<double, N> plain_scalar(const Rhs& rhs, const std::array<double, N>& x0, double h,
+                                   std::int64_t steps) {
+  return nldyn::bench::plain_scalar_rk4(rhs, x0, h, steps);
+}
+
 void BM_Rk4Pendulum_plain(benchmark::State& state) {
-  run_plain(state, nldyn::bench::plain_pendulum(), nldyn::bench::pendulum_x0());
+  run_plain(state, nldyn::bench::plain_pendulum(), nldyn::bench::pendulum_x0(),
+            plain_in_this_unit<nldyn::bench::PlainPendulum, 2>);
 }
 BENCHMARK(BM_Rk4Pendulum_plain)->Unit(benchmark::kMillisecond);
 
+void BM_Rk4Pendulum_plain_scalar(benchmark::State& state) {
+  run_plain(state, nldyn::bench::plain_pendulum(), nldyn::bench::pendulum_x0(),
+            plain_scalar<nldyn::bench::PlainPendulum, 2>);
+}
+BENCHMARK(BM_Rk4Pendulum_plain_scalar)->Unit(benchmark::kMillisecond);
+
 void BM_Rk4CartPole_plain(benchmark::State& state) {
-  run_plain(state, nldyn::bench::plain_cart_pole(), nldyn::bench::cart_pole_x0());
+  run_plain(state, nldyn::bench::plain_cart_pole(), nldyn::bench::cart_pole_x0(),
+            plain_in_this_unit<nldyn::bench::PlainCartPole, 4>);
 }
 BENCHMARK(BM_Rk4CartPole_plain)->Unit(benchmark::kMillisecond);
+
+void BM_Rk4CartPole_plain_scalar(benchmark::State& state) {
+  run_plain(state, nldyn::bench::plain_cart_pole(), nldyn::bench::cart_pole_x0(),
+            plain_scalar<nldyn::bench::PlainCartPole, 4>);
+}
+BENCHMARK(BM_Rk4CartPole_plain_scalar)->Unit(benchmark::kMillisecond);
 
 template <class Rhs, int N>
 void run_eigen(benchmark::State& state, const Rhs& rhs, const Eigen::Matrix<double, N, 1>& x0) {

@@ -30,6 +30,11 @@
 #include <nldyn/models/duffing.hpp>
 
 #include "benchmark_support.hpp"
+#if NLDYN_GATE_MANY_METHODS
+// Every method on the pendulum and the cart-pole, instantiated beside the kernels (run only
+// as the kernel instantiate_everything).
+#include "many_methods.hpp"
+#endif
 
 namespace {
 using namespace nldyn::bench;
@@ -109,39 +114,6 @@ NLDYN_BENCH_NOINLINE Outcome rk4_cart_pole_stepper(std::int64_t steps) {
   const nldyn::CartPole<>::Input u = nldyn::CartPole<>::Input::Zero();
   for (std::int64_t k = 0; k < steps; ++k) x = stepper.step(x, u).x;
   return {steps, x(0)};
-}
-
-// The "many methods" unit of a user's application: every method on the pendulum and the
-// cart-pole instantiated beside the kernels (never run), so that g++'s unit-wide inlining
-// budget is spent as it would be there.
-template <class Method, class System, class State>
-double instantiate(const System& system, const State& x0, double dt) {
-  nldyn::IntegrateOptions<double> options;
-  options.dt = dt;
-  return nldyn::integrate(Method{}, system, x0, 0.0, 1.0, options).x(0);
-}
-template <class System, class State>
-double instantiate_all_methods(const System& s, const State& x0) {
-  return instantiate<nldyn::ExplicitEuler>(s, x0, 0.1) + instantiate<nldyn::Heun>(s, x0, 0.1) +
-         instantiate<nldyn::ExplicitMidpoint>(s, x0, 0.1) +
-         instantiate<nldyn::Ralston3>(s, x0, 0.1) +
-         instantiate<nldyn::ThreeEighthsRule>(s, x0, 0.1) +
-         instantiate<nldyn::RungeKutta4>(s, x0, 0.1) +
-         instantiate<nldyn::DormandPrince54>(s, x0, 0) +
-         instantiate<nldyn::BogackiShampine32>(s, x0, 0) +
-         instantiate<nldyn::Tsitouras54>(s, x0, 0) +
-         instantiate<nldyn::DormandPrince853>(s, x0, 0) + instantiate<nldyn::Verner76>(s, x0, 0) +
-         instantiate<nldyn::Verner98>(s, x0, 0) + instantiate<nldyn::Rodas4>(s, x0, 0) +
-         instantiate<nldyn::TrBdf2>(s, x0, 0) + instantiate<nldyn::BackwardEuler>(s, x0, 0.1) +
-         instantiate<nldyn::Trapezoidal>(s, x0, 0.1) +
-         instantiate<nldyn::ImplicitMidpoint>(s, x0, 0.1) +
-         instantiate<nldyn::SemiImplicitEuler>(s, x0, 0.1) +
-         instantiate<nldyn::SymplecticEuler>(s, x0, 0.1) +
-         instantiate<nldyn::StormerVerlet>(s, x0, 0.1);
-}
-NLDYN_BENCH_NOINLINE double instantiate_everything() {
-  return instantiate_all_methods(pendulum_system(), nldyn::Pendulum<>::State(1.0, 0.0)) +
-         instantiate_all_methods(cart_pole_system(), nldyn::CartPole<>::State(0.1, 0, 0, 0));
 }
 #endif
 

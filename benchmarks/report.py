@@ -9,40 +9,44 @@ Times are the median CPU time over the repetitions (CPU time rather than wall ti
 the machine may be shared). Prints Markdown tables, and every issue-8 target with its
 measured ratio and whether it is met.
 """
+import glob
 import json
 import math
 import os
 import re
+import statistics
 import sys
 
 
 def load(directory, program):
-    path = os.path.join(directory, program + ".json")
-    # A program none of whose benchmarks matched run.sh's --filter leaves no file or an
-    # empty one: nothing to report for it.
-    if not os.path.exists(path) or os.path.getsize(path) == 0:
-        return {}
-    with open(path) as f:
-        data = json.load(f)
+    """The runs of one program: run name -> its counters, with "ns" the median CPU time over
+    every repetition found in PROGRAM.json and in PROGRAM.rK.json (run.sh's rounds, which
+    alternate a program with its many-methods build)."""
+    paths = [os.path.join(directory, program + ".json")]
+    paths += sorted(glob.glob(os.path.join(glob.escape(directory), program + ".r*.json")))
     scale = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
     runs = {}
-    for b in data["benchmarks"]:
-        if b.get("error_occurred"):
-            runs[b["run_name"]] = {"error": b.get("error_message", "error")}
+    times = {}
+    for path in paths:
+        # A program none of whose benchmarks matched run.sh's --filter leaves no file or an
+        # empty one: nothing to report for it.
+        if not os.path.exists(path) or os.path.getsize(path) == 0:
             continue
-        # Medians when the program ran with repetitions, else the single run.
-        if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
-            continue
-        name = b["run_name"]
-        if b.get("run_type") == "iteration" and name in runs and "median" in runs[name]:
-            continue
-        entry = {k: v for k, v in b.items() if isinstance(v, (int, float))}
-        entry["ns"] = b["cpu_time"] * scale[b["time_unit"]]
-        if b.get("run_type") == "aggregate":
-            entry["median"] = True
-            runs[name] = entry
-        else:
-            runs.setdefault(name, entry)
+        with open(path) as f:
+            data = json.load(f)
+        for b in data["benchmarks"]:
+            name = b["run_name"]
+            if b.get("error_occurred"):
+                runs[name] = {"error": b.get("error_message", "error")}
+                continue
+            # The repetitions themselves; the medians are taken here, over all rounds.
+            if b.get("run_type") == "aggregate":
+                continue
+            runs.setdefault(name, {k: v for k, v in b.items() if isinstance(v, (int, float))})
+            times.setdefault(name, []).append(b["cpu_time"] * scale[b["time_unit"]])
+    for name, values in times.items():
+        runs[name]["ns"] = statistics.median(values)
+        runs[name]["repetitions"] = len(values)
     return runs
 
 
@@ -66,39 +70,89 @@ def target(description, ratio, limit, at_most=True):
                     "met" if met else "MISSED"))
 
 
-def fixed_step(runs):
-    if not runs:
-        return
-    print("## Fixed-step RK4, 10^6 steps (ns/step)\n")
-    print("| model | variant | ns/step | / plain | / odeint best |")
+FIXED_STEP_VARIANTS = ("nldyn", "nldyn_stepper", "nldyn_per_dt", "plain_scalar", "plain",
+                       "eigenloop", "odeint_rk4", "odeint_rk4classic")
+
+
+def fixed_step_rows(runs, model):
+    rows = {}
+    for name, r in runs.items():
+        m = re.match(rf"BM_Rk4{model}_(\w+)$", name)
+        if m and "ns" in r:
+            rows[m.group(1)] = r["ns"] / r["steps"]
+    return rows
+
+
+def fixed_step_table(runs, title):
+    """One unit's table: ns/step, and ratios to the fastest plain loop (the scalar build or
+    the unit's own, whichever is faster) and to odeint's faster stepper."""
+    print(f"### {title}\n")
+    print("| model | variant | ns/step | / fastest plain | / odeint best |")
     print("|---|---|---|---|---|")
     for model in ("Pendulum", "CartPole"):
-        rows = {}
-        for name, r in runs.items():
-            m = re.match(rf"BM_Rk4{model}_(\w+)$", name)
-            if m and "ns" in r:
-                rows[m.group(1)] = r["ns"] / r["steps"]
+        rows = fixed_step_rows(runs, model)
         if not rows:
             continue
-        plain = rows.get("plain")
-        odeint = [v for k, v in rows.items() if k.startswith("odeint")]
-        best = min(odeint) if odeint else None
-        for variant in sorted(rows, key=lambda k: (k != "nldyn", k)):
+        plain = min((v for k, v in rows.items() if k.startswith("plain")), default=None)
+        best = min((v for k, v in rows.items() if k.startswith("odeint")), default=None)
+        order = {v: i for i, v in enumerate(FIXED_STEP_VARIANTS)}
+        for variant in sorted(rows, key=lambda k: (order.get(k, len(order)), k)):
             v = rows[variant]
             print(f"| {model} | {variant} | {fmt(v)} | {fmt(v / plain) if plain else 'n/a'} | "
                   f"{fmt(v / best) if best else 'n/a'} |")
-        nldyn = rows.get("nldyn")
-        target(f"RK4 {model}: nldyn / plain loop", nldyn / plain if nldyn and plain else None, 1.10)
-        target(f"RK4 {model}: nldyn / odeint best", nldyn / best if nldyn and best else None, 1.0)
     print()
+
+
+def fixed_step(own, many):
+    if not own and not many:
+        return
+    print("## Fixed-step RK4, 10^6 steps of dt = 1e-3 (ns/step)\n")
+    print("`plain_scalar` is the plain loop compiled without auto-vectorisation "
+          "(plain_scalar_rk4.cpp), `plain` the same loop compiled in the benchmark's unit; "
+          "\"fastest plain\" is the faster of the two.\n")
+    if own:
+        fixed_step_table(own, "In a unit of their own (nldyn_fixed_step_benchmark)")
+    if many:
+        fixed_step_table(many, "In the many-methods unit (nldyn_fixed_step_benchmark_many_methods)")
+    if own and many:
+        print("### Many-methods unit / own unit, same run\n")
+        print("| model | variant | own unit ns/step | many-methods ns/step | many / own |")
+        print("|---|---|---|---|---|")
+        for model in ("Pendulum", "CartPole"):
+            a, b = fixed_step_rows(own, model), fixed_step_rows(many, model)
+            for variant in FIXED_STEP_VARIANTS:
+                if variant in a and variant in b:
+                    print(f"| {model} | {variant} | {fmt(a[variant])} | {fmt(b[variant])} | "
+                          f"{fmt(b[variant] / a[variant])} |")
+        print()
+    for model in ("Pendulum", "CartPole"):
+        # Issue 8's rows, in the unit of its own.
+        rows = fixed_step_rows(own, model)
+        plain = min((v for k, v in rows.items() if k.startswith("plain")), default=None)
+        best = min((v for k, v in rows.items() if k.startswith("odeint")), default=None)
+        nldyn = rows.get("nldyn")
+        target(f"RK4 {model}: nldyn / fastest plain loop (own unit)",
+               nldyn / plain if nldyn and plain else None, 1.10)
+        target(f"RK4 {model}: nldyn / odeint best (own unit)",
+               nldyn / best if nldyn and best else None, 1.0)
+    for model in ("Pendulum", "CartPole"):
+        # Issue 24's rows, in the many-methods unit.
+        rows = fixed_step_rows(many, model)
+        plain = min((v for k, v in rows.items() if k.startswith("plain")), default=None)
+        for variant, label, limit in (("nldyn", "integrate, whole run", 1.05),
+                                      ("nldyn_stepper", "ClosedLoopStepper", 1.02),
+                                      ("nldyn_per_dt", "one integrate per dt", 1.3)):
+            v = rows.get(variant)
+            target(f"RK4 {model}: {label} / fastest plain loop (many-methods unit)",
+                   v / plain if v and plain else None, limit)
 
 
 def model_evaluation(runs):
     if not runs:
         return
     print("## Model evaluation (ns/evaluation)\n")
-    print("| model | evaluation | ns | central differences / analytic | AutoDiff / analytic |")
-    print("|---|---|---|---|---|")
+    print("| model | evaluation | ns | / f | central differences / analytic | AutoDiff / analytic |")
+    print("|---|---|---|---|---|---|")
     models = sorted({re.match(r"BM_Eval(\w+?)_", n).group(1) for n in runs if n.startswith("BM_Eval")})
     for model in models:
         rows = {}
@@ -107,39 +161,162 @@ def model_evaluation(runs):
             if m and "ns" in r:
                 rows[m.group(1)] = r["ns"] / r["evaluations"]
         analytic = rows.get("jacobian_x")
+        f = rows.get("f")
         for case in ("f", "plain_f", "jacobian_x", "plain_jacobian_x", "jacobian_u",
                      "f_and_jacobians", "central_difference_x", "autodiff_x"):
             if case not in rows:
                 continue
             v = rows[case]
+            per_f = fmt(v / f) if f and case in ("jacobian_x", "jacobian_u", "f_and_jacobians") else ""
             cd = fmt(v / analytic) if case == "central_difference_x" and analytic else ""
             ad = fmt(v / analytic) if case == "autodiff_x" and analytic else ""
-            print(f"| {model} | {case} | {fmt(v)} | {cd} | {ad} |")
-        if analytic:
-            if "central_difference_x" in rows:
-                target(f"{model}: central-difference / analytic jacobian_x",
-                       rows["central_difference_x"] / analytic, 5.0, at_most=False)
-            if "autodiff_x" in rows:
-                target(f"{model}: AutoDiffScalar / analytic jacobian_x",
-                       rows["autodiff_x"] / analytic, 3.0, at_most=False)
+            print(f"| {model} | {case} | {fmt(v)} | {per_f} | {cd} | {ad} |")
+        # Issue 24's revised rows: the analytic Jacobians against f itself.
+        if f and analytic:
+            target(f"{model}: jacobian_x / f", analytic / f, 1.3)
+        if f and "f_and_jacobians" in rows:
+            target(f"{model}: f_and_jacobians / f", rows["f_and_jacobians"] / f, 1.6)
+        if analytic and "autodiff_x" in rows:
+            target(f"{model}: AutoDiffScalar / analytic jacobian_x",
+                   rows["autodiff_x"] / analytic, 3.0, at_most=False)
     print()
 
 
-def adaptive(runs):
-    if not runs:
-        return
+def adaptive_table(runs):
     table = {}
     for name, r in runs.items():
         m = re.match(r"BM_Adaptive_(nldyn|odeint)<(?:nldyn::)?(\w+)>/(\d+)$", name)
         if m and "ns" in r:
             table.setdefault(m.group(2), {})[int(m.group(3))] = r
-    if not table:
+    return table
+
+
+def tol_name(argument):
+    # The benchmark argument is four times the number of decades: tol = 10^(-argument / 4).
+    return f"1e-{argument // 4}" if argument % 4 == 0 else f"10^-{argument / 4:g}"
+
+
+# The error levels of the equal-error comparison: quarter decades 1e-3 ... 1e-12.
+LEVELS = [(3 + k / 4, 10.0 ** -(3 + k / 4)) for k in range(37)]
+
+
+def level_name(exponent):
+    return f"1e-{exponent:.0f}" if exponent == int(exponent) else f"10^-{exponent:g}"
+
+
+def envelope(rows):
+    """The monotone lower envelope of one method's work-precision points (error, time): the
+    runs that no run with a smaller or equal error beats in time, ordered by error; their
+    times fall as the error grows. At 100 periods the error is mostly phase and not monotone
+    in the tolerance, so some runs (a tighter tolerance that happened to land on a larger
+    error, or a looser one that cost more) lie above the envelope and are left out."""
+    points = sorted((r["error"], r["ns"] / 1e3) for r in rows.values() if r["error"] > 0)
+    front = []
+    for error, time in points:
+        if not front or time < front[-1][1]:
+            if front and error == front[-1][0]:
+                front[-1] = (error, time)
+            else:
+                front.append((error, time))
+    return front, len(points)
+
+
+def time_at(front, level):
+    """The time (us) to reach `level`, interpolated linearly in log(time) against log(error)
+    between the envelope's neighbouring points; None outside the errors the envelope covers."""
+    if not front or level < front[0][0] or level > front[-1][0]:
+        return None
+    for (e0, t0), (e1, t1) in zip(front, front[1:]):
+        if e0 <= level <= e1:
+            w = (math.log(level) - math.log(e0)) / (math.log(e1) - math.log(e0))
+            return math.exp(math.log(t0) + w * (math.log(t1) - math.log(t0)))
+    return front[0][1]  # a one-point envelope at exactly this level
+
+
+def equal_error(table, unit, with_targets):
+    """DP54 against dopri5 and the best nldyn method against odeint's best, at equal achieved
+    error (issue 24's revised rows)."""
+    fronts = {method: envelope(rows) for method, rows in table.items()}
+    print(f"### At equal achieved error, {unit}\n")
+    print("Each method's time at an error level is interpolated on its work-precision curve "
+          "(log time against log error, piecewise linear) between the runs of its monotone "
+          "envelope, only within the errors that envelope covers.\n")
+    print("| method | runs | on the envelope | errors covered |")
+    print("|---|---|---|---|")
+    for method in sorted(fronts):
+        front, count = fronts[method]
+        if front:
+            print(f"| {method} | {count} | {len(front)} | {fmt(front[0][0])} ... "
+                  f"{fmt(front[-1][0])} |")
+    print()
+    print("| error | DP54 (us) | dopri5 (us) | DP54 / dopri5 | best nldyn (us) | best odeint (us) "
+          "| best nldyn / best odeint |")
+    print("|---|---|---|---|---|---|---|")
+    worst_dp = worst_best = None
+    for exponent, level in LEVELS:
+        times = {m: time_at(f, level) for m, (f, _) in fronts.items()}
+        dp, od = times.get("DormandPrince54"), times.get("OdeintDopri5")
+        ours = [(t, m) for m, t in times.items() if t is not None and not m.startswith("Odeint")]
+        theirs = [(t, m) for m, t in times.items() if t is not None and m.startswith("Odeint")]
+        dp_ratio = dp / od if dp and od else None
+        best_ratio = min(ours)[0] / min(theirs)[0] if ours and theirs else None
+        if dp_ratio is not None and (worst_dp is None or dp_ratio > worst_dp[0]):
+            worst_dp = (dp_ratio, exponent)
+        if best_ratio is not None and (worst_best is None or best_ratio > worst_best[0]):
+            worst_best = (best_ratio, exponent)
+        best_ours = f"{fmt(min(ours)[0])} ({min(ours)[1]})" if ours else "n/a"
+        best_theirs = f"{fmt(min(theirs)[0])} ({min(theirs)[1]})" if theirs else "n/a"
+        print(f"| {level_name(exponent)} | {fmt(dp)} | {fmt(od)} | {fmt(dp_ratio)} | {best_ours} "
+              f"| {best_theirs} | {fmt(best_ratio)} |")
+    print()
+    if with_targets:
+        target("DP54 / dopri5 time at equal achieved error, worst level"
+               + (f" ({level_name(worst_dp[1])})" if worst_dp else ""),
+               worst_dp[0] if worst_dp else None, 0.9)
+        target("best nldyn / best odeint time at equal achieved error, worst level"
+               + (f" ({level_name(worst_best[1])})" if worst_best else ""),
+               worst_best[0] if worst_best else None, 0.6)
+
+
+def adaptive_units(own_table, many_table):
+    """Each nldyn method's time in the many-methods unit against its time in a unit of its
+    own, over its tolerances (same run)."""
+    print("### Many-methods unit / own unit, same run\n")
+    print("| method | tolerances | median many / own | min | max |")
+    print("|---|---|---|---|---|")
+    worst = None
+    for method in sorted(set(own_table) & set(many_table)):
+        ratios = [many_table[method][e]["ns"] / own_table[method][e]["ns"]
+                  for e in sorted(set(own_table[method]) & set(many_table[method]))]
+        if not ratios:
+            continue
+        median = statistics.median(ratios)
+        print(f"| {method} | {len(ratios)} | {fmt(median)} | {fmt(min(ratios))} | "
+              f"{fmt(max(ratios))} |")
+        if not method.startswith("Odeint") and (worst is None or median > worst[0]):
+            worst = (median, method)
+    print()
+    target("adaptive: many-methods / own unit time, worst method's median over tolerances"
+           + (f" ({worst[1]})" if worst else ""), worst[0] if worst else None, 1.05)
+
+
+def adaptive(own, many):
+    own_table, many_table = adaptive_table(own), adaptive_table(many)
+    if not own_table and not many_table:
         return
     print("## Adaptive work-precision, pendulum theta0 = 2.5, t in [0, 1000]\n")
-    # The benchmark argument is four times the number of decades: tol = 10^(-argument / 4).
-    def tol_name(argument):
-        return f"1e-{argument // 4}" if argument % 4 == 0 else f"10^-{argument / 4:g}"
+    if own_table:
+        adaptive_data(own_table, "unit of its own")
+    if own_table and many_table:
+        adaptive_units(own_table, many_table)
+    if own_table:
+        equal_error(own_table, "unit of its own", with_targets=not many_table)
+    if many_table:
+        equal_error(many_table, "many-methods unit", with_targets=True)
 
+
+def adaptive_data(table, unit):
+    print(f"### Runs, {unit}\n")
     print("| method | tol | RHS evals | accepted | rejected | error at t=1000 | time (us) |")
     print("|---|---|---|---|---|---|---|")
     for method in sorted(table):
@@ -151,7 +328,7 @@ def adaptive(runs):
     print()
     dp, od = table.get("DormandPrince54"), table.get("OdeintDopri5")
     if dp and od:
-        print("### DormandPrince54 vs odeint dopri5 at equal tolerance\n")
+        print(f"### DormandPrince54 vs odeint dopri5 at equal tolerance, {unit}\n")
         print("| tol | RHS evals ratio | error ratio | time ratio |")
         print("|---|---|---|---|")
         worst = {"rhs": 0.0, "error": 0.0, "time": 0.0}
@@ -166,12 +343,11 @@ def adaptive(runs):
             worst["time"] = max(worst["time"], time)
             print(f"| {tol_name(exponent)} | {fmt(rhs)} | {fmt(err)} | {fmt(time)} |")
         print()
-        target("DP54 / dopri5 RHS evaluations (worst tolerance)", worst["rhs"], 1.0)
-        target("DP54 / dopri5 error (worst tolerance)", worst["error"], 1.0)
-        target("DP54 / dopri5 time (worst tolerance)", worst["time"], 0.9)
+        print(f"Worst tolerance: RHS evaluations {fmt(worst['rhs'])}, error {fmt(worst['error'])}, "
+              f"time {fmt(worst['time'])} (issue 8's rows, replaced by the equal-error rows).\n")
     # Work-precision: the fastest run of each library that reaches each error level.
     levels = [10.0 ** -e for e in range(2, 11)]
-    print("### Best time to reach an error level (us)\n")
+    print(f"### Best time to reach an error level (us), {unit}\n")
     print("| error <= | best nldyn | best odeint | ratio |")
     print("|---|---|---|---|")
     worst = 0.0
@@ -190,15 +366,18 @@ def adaptive(runs):
             print(f"| {level:.0e} | {fmt(best['nldyn'][0])} ({best['nldyn'][1]}) | "
                   f"{fmt(best['odeint'][0])} ({best['odeint'][1]}) | {fmt(ratio)} |")
     print()
-    target("best nldyn / best odeint time per error level (worst level)", worst, 0.7)
+    print(f"Worst level: {fmt(worst)} (issue 8's row, replaced by the equal-error rows).\n")
 
 
 def stiff(runs):
     if not runs:
         return
     print("## Stiff mass-spring (Rodas4 vs rosenbrock4 vs CVODE)\n")
-    print("| solver | time (us) | steps | RHS evals | Jacobians | max error in y |")
-    print("|---|---|---|---|---|---|")
+    print("Errors: the largest absolute error over the 40 outputs against RadauIIA5 at rtol "
+          "1e-13, atol 1e-15, in y, in y' and in both (max-norm).\n")
+    print("| solver | time (us) | steps | RHS evals | Jacobians | error in y | error in y' "
+          "| max-norm error |")
+    print("|---|---|---|---|---|---|---|---|")
     times = {}
     errors = {}
     for name, r in sorted(runs.items()):
@@ -208,15 +387,24 @@ def stiff(runs):
         times[solver] = r["ns"] / 1e3
         errors[solver] = r["error"]
         print(f"| {solver} | {fmt(times[solver])} | {int(r['steps'])} | "
-              f"{int(r['rhs_evaluations'])} | {int(r['jacobian_evaluations'])} | {fmt(r['error'])} |")
+              f"{int(r['rhs_evaluations'])} | {int(r['jacobian_evaluations'])} | "
+              f"{fmt(r.get('error_y'))} | {fmt(r.get('error_dy'))} | {fmt(r['error'])} |")
+    print()
+    for name, r in sorted(runs.items()):
+        for gap, label in (("reference_gap_dop853", "DormandPrince853 at rtol 1e-13, atol 1e-15"),
+                           ("reference_gap", "CVODE at rtol 1e-12, atol 1e-14")):
+            if gap in r:
+                print(f"- reference against {label}: largest difference {fmt(r[gap])}")
     print()
     ours = times.get("nldyn_rodas4")
     if ours and "odeint_rosenbrock4" in times:
         target("Rodas4 / odeint rosenbrock4 time", ours / times["odeint_rosenbrock4"], 1.0)
-        target("Rodas4 / odeint rosenbrock4 error", errors["nldyn_rodas4"] / errors["odeint_rosenbrock4"], 1.0)
+        target("Rodas4 / odeint rosenbrock4 error (max-norm over y, y')",
+               errors["nldyn_rodas4"] / errors["odeint_rosenbrock4"], 1.0)
     if ours and "cvode_bdf" in times:
         target("Rodas4 / CVODE time", ours / times["cvode_bdf"], 0.3)
-        target("Rodas4 / CVODE error", errors["nldyn_rodas4"] / errors["cvode_bdf"], 1.0)
+        target("Rodas4 / CVODE error (max-norm over y, y')",
+               errors["nldyn_rodas4"] / errors["cvode_bdf"], 1.0)
 
 
 def allocation(runs):
@@ -280,9 +468,9 @@ def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     directory = sys.argv[1]
-    fixed_step(load(directory, "fixed_step"))
+    fixed_step(load(directory, "fixed_step"), load(directory, "fixed_step_many_methods"))
     model_evaluation(load(directory, "model_evaluation"))
-    adaptive(load(directory, "adaptive"))
+    adaptive(load(directory, "adaptive"), load(directory, "adaptive_many_methods"))
     stiff(load(directory, "stiff"))
     allocation(load(directory, "allocation"))
     sensitivity(load(directory, "sensitivity"))

@@ -31,6 +31,12 @@ double run(const char* kernel, std::int64_t steps) {
   if (std::strcmp(kernel, "cart_pole_plain") == 0) {
     return plain_rk4(plain_cart_pole(), cart_pole_x0(), kFixedStep, steps)[0];
   }
+  if (std::strcmp(kernel, "pendulum_plain_scalar") == 0) {
+    return plain_scalar_rk4(plain_pendulum(), pendulum_x0(), kFixedStep, steps)[0];
+  }
+  if (std::strcmp(kernel, "cart_pole_plain_scalar") == 0) {
+    return plain_scalar_rk4(plain_cart_pole(), cart_pole_x0(), kFixedStep, steps)[0];
+  }
   if (std::strcmp(kernel, "pendulum_eigenloop") == 0) {
     return eigen_rk4<PlainPendulum, 2>(plain_pendulum(), Eigen::Vector2d(kPendulumTheta0, 0.0),
                                        kFixedStep, steps)(0);
@@ -67,8 +73,8 @@ double run(const char* kernel, std::int64_t steps) {
 int main(int argc, char** argv) {
   if (argc == 2 && std::strcmp(argv[1], "list") == 0) {
     std::puts(
-        "pendulum_nldyn cart_pole_nldyn pendulum_plain cart_pole_plain pendulum_eigenloop "
-        "cart_pole_eigenloop");
+        "pendulum_nldyn cart_pole_nldyn pendulum_plain cart_pole_plain pendulum_plain_scalar "
+        "cart_pole_plain_scalar pendulum_eigenloop cart_pole_eigenloop");
 #if NLDYN_BENCH_HAVE_ODEINT
     std::puts(
         "pendulum_odeint_rk4 pendulum_odeint_rk4classic cart_pole_odeint_rk4 "

@@ -4,9 +4,12 @@
 // rtol 1e-6, atol 1e-10, output at 40 log-spaced times in [1e-4, 10]. nldyn::Rodas4 against
 // Boost.Odeint's rosenbrock4 (ublas, dense output) and CVODE (BDF, dense linear solver, user
 // Jacobian). Each solve includes its set-up. Counters: steps, F and Jacobian evaluations, and
-// the largest error in y over the outputs against a reference by nldyn::Rodas4 at rtol 1e-12,
-// atol 1e-14 (cross-checked against CVODE at tight tolerance by the "reference_gap" counter
-// of the CVODE case).
+// the largest error over the outputs in y ("error_y"), in y' ("error_dy") and in both (the
+// max-norm over the components, "error"), against a reference by nldyn::RadauIIA5 at
+// rtol 1e-13, atol 1e-15 (the model is nonlinear, a = 1: no closed form). The reference is
+// cross-checked against DormandPrince853 at the same tolerances ("reference_gap_dop853", the
+// largest difference over both components and all outputs) and, in the CVODE case, against
+// CVODE at rtol 1e-12, atol 1e-14 ("reference_gap").
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -15,6 +18,7 @@
 #include <benchmark/benchmark.h>
 
 #include <nldyn/integrators/integrate.hpp>
+#include <nldyn/integrators/steppers/radau_iia.hpp>
 #include <nldyn/integrators/steppers/rosenbrock.hpp>
 #include <nldyn/models/duffing.hpp>
 #include <nldyn/systems/closed_system.hpp>
@@ -53,25 +57,41 @@ std::vector<double> output_times() {
 }
 const std::vector<double> kTimes = output_times();
 
-std::vector<double> nldyn_positions(double rtol, double atol) {
+// (y, y') at each output time.
+using Outputs = std::vector<std::array<double, 2>>;
+
+template <class Method>
+Outputs nldyn_outputs(double rtol, double atol) {
   nldyn::IntegrateOptions<double> options;
   options.rtol = rtol;
   options.atol = atol;
   options.t_eval = kTimes;
-  const auto result =
-      nldyn::integrate(nldyn::Rodas4{}, nldyn::unforced(kModel), kX0, 0.0, kT1, options);
-  std::vector<double> y;
-  for (const auto& x : result.trajectory.states) y.push_back(x(0));
+  const auto result = nldyn::integrate(Method{}, nldyn::unforced(kModel), kX0, 0.0, kT1, options);
+  Outputs y;
+  if (!result.ok()) return y;
+  for (const auto& x : result.trajectory.states) y.push_back({x(0), x(1)});
   return y;
 }
-const std::vector<double> kReference = nldyn_positions(1e-12, 1e-14);
+const Outputs kReference = nldyn_outputs<nldyn::RadauIIA5>(1e-13, 1e-15);
 
-double max_error(const std::vector<double>& y) {
-  if (y.size() != kReference.size()) return INFINITY;
+/// The largest |outputs - reference| over the output times in component `component`, or over
+/// both components when `component` is -1; infinite if a solve did not reach every output.
+double max_error(const Outputs& y, const Outputs& reference, int component = -1) {
+  if (y.size() != reference.size() || reference.empty()) return INFINITY;
   double error = 0.0;
-  for (std::size_t i = 0; i < y.size(); ++i)
-    error = std::max(error, std::abs(y[i] - kReference[i]));
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    for (std::size_t j = 0; j < 2; ++j) {
+      if (component < 0 || static_cast<std::size_t>(component) == j)
+        error = std::max(error, std::abs(y[i][j] - reference[i][j]));
+    }
+  }
   return error;
+}
+
+void report_errors(benchmark::State& state, const Outputs& y) {
+  state.counters["error"] = max_error(y, kReference);
+  state.counters["error_y"] = max_error(y, kReference, 0);
+  state.counters["error_dy"] = max_error(y, kReference, 1);
 }
 
 // Plain right-hand side and Jacobian with nldyn::Duffing's arithmetic.
@@ -97,14 +117,16 @@ void BM_Stiff_nldyn_rodas4(benchmark::State& state) {
     result = nldyn::integrate(nldyn::Rodas4{}, system, kX0, 0.0, kT1, options);
     benchmark::DoNotOptimize(result.x);
   }
-  std::vector<double> y;
-  for (const auto& x : result.trajectory.states) y.push_back(x(0));
+  Outputs y;
+  for (const auto& x : result.trajectory.states) y.push_back({x(0), x(1)});
   const auto& s = result.statistics;
   state.counters["steps"] = static_cast<double>(s.accepted_steps + s.rejected_steps);
   state.counters["rejected_steps"] = static_cast<double>(s.rejected_steps);
   state.counters["rhs_evaluations"] = static_cast<double>(s.rhs_evaluations);
   state.counters["jacobian_evaluations"] = static_cast<double>(s.jacobian_evaluations);
-  state.counters["error"] = max_error(y);
+  report_errors(state, y);
+  state.counters["reference_gap_dop853"] =
+      max_error(nldyn_outputs<nldyn::DormandPrince853>(1e-13, 1e-15), kReference);
 }
 BENCHMARK(BM_Stiff_nldyn_rodas4)->Unit(benchmark::kMicrosecond);
 
@@ -136,7 +158,7 @@ struct OdeintJacobian {
 void BM_Stiff_odeint_rosenbrock4(benchmark::State& state) {
   std::int64_t rhs_evaluations = 0, jacobian_evaluations = 0;
   std::size_t steps = 0;
-  std::vector<double> y;
+  Outputs y;
   for (auto _ : state) {
     rhs_evaluations = jacobian_evaluations = 0;
     y.clear();
@@ -150,14 +172,14 @@ void BM_Stiff_odeint_rosenbrock4(benchmark::State& state) {
         odeint::make_dense_output(kAtol, kRtol, odeint::rosenbrock4<double>()),
         std::make_pair(OdeintRhs{&rhs_evaluations}, OdeintJacobian{&jacobian_evaluations}), x,
         times.begin(), times.end(), 1e-6, [&](const UblasVector& xs, double t) {
-          if (t > 0.0) y.push_back(xs[0]);
+          if (t > 0.0) y.push_back({xs[0], xs[1]});
         });
     benchmark::DoNotOptimize(y.data());
   }
   state.counters["steps"] = static_cast<double>(steps);
   state.counters["rhs_evaluations"] = static_cast<double>(rhs_evaluations);
   state.counters["jacobian_evaluations"] = static_cast<double>(jacobian_evaluations);
-  state.counters["error"] = max_error(y);
+  report_errors(state, y);
 }
 BENCHMARK(BM_Stiff_odeint_rosenbrock4)->Unit(benchmark::kMicrosecond);
 #endif
@@ -182,7 +204,7 @@ int cvode_jacobian(realtype, N_Vector y, N_Vector, SUNMatrix J, void*, N_Vector,
 }
 
 /// One CVODE solve (BDF, dense direct solver, user Jacobian), set-up included.
-std::vector<double> cvode_solve(double rtol, double atol, CvodeCounts& counts) {
+Outputs cvode_solve(double rtol, double atol, CvodeCounts& counts) {
   SUNContext context = nullptr;
   SUNContext_Create(nullptr, &context);
   N_Vector y = N_VNew_Serial(2, context);
@@ -196,11 +218,11 @@ std::vector<double> cvode_solve(double rtol, double atol, CvodeCounts& counts) {
   CVodeSetLinearSolver(memory, solver, matrix);
   CVodeSetJacFn(memory, cvode_jacobian);
   CVodeSetMaxNumSteps(memory, 1000000);
-  std::vector<double> positions;
+  Outputs outputs;
   for (double t_out : kTimes) {
     realtype t = 0.0;
-    CVode(memory, t_out, y, &t, CV_NORMAL);
-    positions.push_back(NV_Ith_S(y, 0));
+    if (CVode(memory, t_out, y, &t, CV_NORMAL) < 0) break;  // a short list: infinite error
+    outputs.push_back({NV_Ith_S(y, 0), NV_Ith_S(y, 1)});
   }
   CVodeGetNumSteps(memory, &counts.steps);
   CVodeGetNumRhsEvals(memory, &counts.rhs);
@@ -210,12 +232,12 @@ std::vector<double> cvode_solve(double rtol, double atol, CvodeCounts& counts) {
   SUNMatDestroy(matrix);
   N_VDestroy(y);
   SUNContext_Free(&context);
-  return positions;
+  return outputs;
 }
 
 void BM_Stiff_cvode_bdf(benchmark::State& state) {
   CvodeCounts counts;
-  std::vector<double> y;
+  Outputs y;
   for (auto _ : state) {
     y = cvode_solve(kRtol, kAtol, counts);
     benchmark::DoNotOptimize(y.data());
@@ -224,8 +246,8 @@ void BM_Stiff_cvode_bdf(benchmark::State& state) {
   state.counters["steps"] = static_cast<double>(counts.steps);
   state.counters["rhs_evaluations"] = static_cast<double>(counts.rhs);
   state.counters["jacobian_evaluations"] = static_cast<double>(counts.jacobians);
-  state.counters["error"] = max_error(y);
-  state.counters["reference_gap"] = max_error(cvode_solve(1e-12, 1e-14, tight));
+  report_errors(state, y);
+  state.counters["reference_gap"] = max_error(cvode_solve(1e-12, 1e-14, tight), kReference);
 }
 BENCHMARK(BM_Stiff_cvode_bdf)->Unit(benchmark::kMicrosecond);
 #endif

@@ -376,8 +376,8 @@ def stiff(runs):
     print("Errors: the largest absolute error over the 40 outputs against RadauIIA5 at rtol "
           "1e-13, atol 1e-15, in y, in y' and in both (max-norm).\n")
     print("| solver | time (us) | steps | RHS evals | Jacobians | error in y | error in y' "
-          "| max-norm error |")
-    print("|---|---|---|---|---|---|---|---|")
+          "| at t | max-norm error |")
+    print("|---|---|---|---|---|---|---|---|---|")
     times = {}
     errors = {}
     for name, r in sorted(runs.items()):
@@ -388,7 +388,8 @@ def stiff(runs):
         errors[solver] = r["error"]
         print(f"| {solver} | {fmt(times[solver])} | {int(r['steps'])} | "
               f"{int(r['rhs_evaluations'])} | {int(r['jacobian_evaluations'])} | "
-              f"{fmt(r.get('error_y'))} | {fmt(r.get('error_dy'))} | {fmt(r['error'])} |")
+              f"{fmt(r.get('error_y'))} | {fmt(r.get('error_dy'))} | "
+              f"{fmt(r.get('error_dy_time'))} | {fmt(r['error'])} |")
     print()
     for name, r in sorted(runs.items()):
         for gap, label in (("reference_gap_dop853", "DormandPrince853 at rtol 1e-13, atol 1e-15"),

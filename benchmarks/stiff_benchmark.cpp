@@ -4,12 +4,12 @@
 // rtol 1e-6, atol 1e-10, output at 40 log-spaced times in [1e-4, 10]. nldyn::Rodas4 against
 // Boost.Odeint's rosenbrock4 (ublas, dense output) and CVODE (BDF, dense linear solver, user
 // Jacobian). Each solve includes its set-up. Counters: steps, F and Jacobian evaluations, and
-// the largest error over the outputs in y ("error_y"), in y' ("error_dy") and in both (the
-// max-norm over the components, "error"), against a reference by nldyn::RadauIIA5 at
-// rtol 1e-13, atol 1e-15 (the model is nonlinear, a = 1: no closed form). The reference is
-// cross-checked against DormandPrince853 at the same tolerances ("reference_gap_dop853", the
-// largest difference over both components and all outputs) and, in the CVODE case, against
-// CVODE at rtol 1e-12, atol 1e-14 ("reference_gap").
+// the largest error over the outputs in y ("error_y"), in y' ("error_dy", made at the output
+// time "error_dy_time") and in both (the max-norm over the components, "error"), against a
+// reference by nldyn::RadauIIA5 at rtol 1e-13, atol 1e-15 (the model is nonlinear, a = 1: no closed
+// form). The reference is cross-checked against DormandPrince853 at the same tolerances
+// ("reference_gap_dop853", the largest difference over both components and all outputs) and, in the
+// CVODE case, against CVODE at rtol 1e-12, atol 1e-14 ("reference_gap").
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -88,10 +88,21 @@ double max_error(const Outputs& y, const Outputs& reference, int component = -1)
   return error;
 }
 
+/// The output time at which |y' - reference y'| is largest (where the y' error is made).
+double time_of_largest_dy_error(const Outputs& y) {
+  std::size_t worst = 0;
+  for (std::size_t i = 0; i < y.size() && i < kReference.size(); ++i) {
+    if (std::abs(y[i][1] - kReference[i][1]) > std::abs(y[worst][1] - kReference[worst][1]))
+      worst = i;
+  }
+  return y.empty() ? NAN : kTimes[worst];
+}
+
 void report_errors(benchmark::State& state, const Outputs& y) {
   state.counters["error"] = max_error(y, kReference);
   state.counters["error_y"] = max_error(y, kReference, 0);
   state.counters["error_dy"] = max_error(y, kReference, 1);
+  state.counters["error_dy_time"] = time_of_largest_dy_error(y);
 }
 
 // Plain right-hand side and Jacobian with nldyn::Duffing's arithmetic.

@@ -264,6 +264,8 @@ def equal_error(table, unit, with_targets):
             worst_dp = (dp_ratio, exponent)
         if best_ratio is not None and (worst_best is None or best_ratio > worst_best[0]):
             worst_best = (best_ratio, exponent)
+        if dp is None and od is None and not ours and not theirs:
+            continue  # a level no method's envelope covers
         best_ours = f"{fmt(min(ours)[0])} ({min(ours)[1]})" if ours else "n/a"
         best_theirs = f"{fmt(min(theirs)[0])} ({min(theirs)[1]})" if theirs else "n/a"
         print(f"| {level_name(exponent)} | {fmt(dp)} | {fmt(od)} | {fmt(dp_ratio)} | {best_ours} "

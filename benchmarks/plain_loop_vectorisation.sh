@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # How the compiler vectorised the fixed-step RK4 loops: for each plain loop (compiled in the
-# benchmark's unit, and the scalar build of plain_scalar_rk4.cpp), nldyn's RK4 step loops
+# benchmark's unit, and the scalar build of plain_scalar_rk4.cpp; with its step function
+# when the compiler kept that out of line), nldyn's RK4 step loops
 # (integrate and every instantiation of the loop for that system, summed: with and without
 # output, whichever of them the compiler kept out of line) and the
 # ClosedLoopStepper's step, the number of instructions in the function (what it calls out of
@@ -37,10 +38,10 @@ census() {  # label, then substrings of the demangled function names, separated 
 }
 
 printf '%-44s %8s %8s %8s %8s\n' function instr ymm packed calls
-census "plain_rk4 Pendulum (benchmark unit)" "plain_rk4<nldyn::bench::PlainPendulum, 2ul, void>"
-census "plain_rk4 Pendulum (scalar unit)" "plain_rk4<nldyn::bench::PlainPendulum, 2ul, nldyn::bench::(anonymous namespace)::ScalarUnit>"
-census "plain_rk4 CartPole (benchmark unit)" "plain_rk4<nldyn::bench::PlainCartPole, 4ul, void>"
-census "plain_rk4 CartPole (scalar unit)" "plain_rk4<nldyn::bench::PlainCartPole, 4ul, nldyn::bench::(anonymous namespace)::ScalarUnit>"
+census "plain_rk4 Pendulum (benchmark unit)" "plain_rk4<nldyn::bench::PlainPendulum, 2ul, void>|plain_rk4_step<nldyn::bench::PlainPendulum, 2ul, void>"
+census "plain_rk4 Pendulum (scalar unit)" "plain_rk4<nldyn::bench::PlainPendulum, 2ul, nldyn::bench::(anonymous namespace)::ScalarUnit>|plain_rk4_step<nldyn::bench::PlainPendulum, 2ul, nldyn::bench::(anonymous namespace)::ScalarUnit>"
+census "plain_rk4 CartPole (benchmark unit)" "plain_rk4<nldyn::bench::PlainCartPole, 4ul, void>|plain_rk4_step<nldyn::bench::PlainCartPole, 4ul, void>"
+census "plain_rk4 CartPole (scalar unit)" "plain_rk4<nldyn::bench::PlainCartPole, 4ul, nldyn::bench::(anonymous namespace)::ScalarUnit>|plain_rk4_step<nldyn::bench::PlainCartPole, 4ul, nldyn::bench::(anonymous namespace)::ScalarUnit>"
 census "nldyn integrate + step loops RK4 Pendulum" "step_loop_with<nldyn::ExplicitRungeKutta<nldyn::tableaus::ClassicRungeKutta4>::Stepper<Eigen::Matrix<double, 2, 1, 0, 2, 1> >, nldyn::ClosedSystem<nldyn::Pendulum<double>, nldyn::ConstantInput|nldyn::integrate<nldyn::ExplicitRungeKutta<nldyn::tableaus::ClassicRungeKutta4>, nldyn::ClosedSystem<nldyn::Pendulum<double>, nldyn::ConstantInput"
 census "nldyn integrate + step loops RK4 CartPole" "step_loop_with<nldyn::ExplicitRungeKutta<nldyn::tableaus::ClassicRungeKutta4>::Stepper<Eigen::Matrix<double, 4, 1, 0, 4, 1> >, nldyn::ClosedSystem<nldyn::CartPole<double>, nldyn::ConstantInput|nldyn::integrate<nldyn::ExplicitRungeKutta<nldyn::tableaus::ClassicRungeKutta4>, nldyn::ClosedSystem<nldyn::CartPole<double>, nldyn::ConstantInput"
 census "ClosedLoopStepper::step RK4 CartPole" "ClosedLoopStepper<nldyn::ExplicitRungeKutta<nldyn::tableaus::ClassicRungeKutta4>, nldyn::CartPole<double> >::step("

@@ -3,11 +3,14 @@
 """Tables of medians and ratios from the Google Benchmark JSON files that run.sh writes.
 
     report.py RESULTS_DIR      (fixed_step.json, model_evaluation.json, adaptive.json,
-                                sensitivity.json, ...)
+                                sensitivity.json, ...; a program run in rounds as
+                                PROGRAM.r1.json, PROGRAM.r2.json, ...)
 
-Times are the median CPU time over the repetitions (CPU time rather than wall time, since
-the machine may be shared). Prints Markdown tables, and every issue-8 target with its
-measured ratio and whether it is met.
+Times are the median CPU time over the repetitions, of every round (CPU time rather than
+wall time, since the machine may be shared). Prints Markdown tables, and every target of
+issues 8 and 24 with its measured ratio and whether it is met. The fixed-step and adaptive
+programs' many-methods builds (fixed_step_many_methods, adaptive_many_methods) are reported
+beside them, with the ratio many-methods / own unit.
 """
 import glob
 import json

@@ -19,6 +19,7 @@
 // The many-methods build (nldyn_adaptive_benchmark_many_methods) times the same cases in a
 // unit that also instantiates every method on the pendulum and the cart-pole.
 #if NLDYN_BENCH_MANY_METHODS
+#define NLDYN_BENCH_KEEP_ALL_METHODS 1
 #include "many_methods.hpp"
 #endif
 

@@ -18,6 +18,7 @@
 // The many-methods build (nldyn_fixed_step_benchmark_many_methods) times the same cases in a
 // unit that also instantiates every method on both models, as an application's unit would.
 #if NLDYN_BENCH_MANY_METHODS
+#define NLDYN_BENCH_KEEP_ALL_METHODS 1
 #include "many_methods.hpp"
 #endif
 

@@ -4,23 +4,29 @@
 // The "many methods" unit of a user's application (issue 24): a unit that, besides the code
 // it times, instantiates every method of nldyn on the pendulum and the cart-pole, so that
 // g++'s unit-wide inlining budget is spent as it would be in an application that uses
-// several methods. Including this header is enough: instantiate_everything() is emitted
-// (attribute `used`) whether or not the unit calls it, and nothing runs unless it does.
-// The instruction gate's many-methods kernels (gate_kernels.cpp) and the many-methods
-// builds of the fixed-step and adaptive benchmarks share this list.
+// several methods. Nothing runs unless the unit calls instantiate_everything(). A unit that
+// never calls it (the benchmarks) defines NLDYN_BENCH_KEEP_ALL_METHODS before including this
+// header, and the function is emitted anyway (attribute `used`). The instruction gate calls
+// it (kernel instantiate_everything) and does without the attribute, which changes g++'s
+// inlining in the rest of the unit (the gate's many-methods rk4_cart_pole: 910.4 instructions
+// per step with it, 891.4 without). The gate's many-methods kernels (gate_kernels.cpp) and
+// the many-methods builds of the fixed-step and adaptive benchmarks share this list.
 
 #include <nldyn/integrators/integrate.hpp>
 #include <nldyn/integrators/steppers/rosenbrock.hpp>
 
 #include "benchmark_support.hpp"
 
-#if defined(__GNUC__)
-#define NLDYN_BENCH_USED __attribute__((used))
+#if defined(__GNUC__) && NLDYN_BENCH_KEEP_ALL_METHODS
+#define NLDYN_BENCH_KEEP_ALL_METHODS_ATTRIBUTE __attribute__((used))
 #else
-#define NLDYN_BENCH_USED
+#define NLDYN_BENCH_KEEP_ALL_METHODS_ATTRIBUTE
 #endif
 
 namespace nldyn::bench {
+// Local to the including unit, as if written in it (the list stood in gate_kernels.cpp's
+// unnamed namespace before it was shared).
+namespace {
 
 /// One integration over [0, 1] with `Method` (fixed step dt, or adaptive when dt = 0).
 template <class Method, class System, class State>
@@ -48,9 +54,10 @@ double instantiate_all_methods(const System& s, const State& x0) {
 }
 
 /// Every method on the pendulum and on the cart-pole, as the benchmarks build them.
-NLDYN_BENCH_NOINLINE NLDYN_BENCH_USED inline double instantiate_everything() {
+NLDYN_BENCH_NOINLINE NLDYN_BENCH_KEEP_ALL_METHODS_ATTRIBUTE double instantiate_everything() {
   return instantiate_all_methods(pendulum_system(), Pendulum<>::State(1.0, 0.0)) +
          instantiate_all_methods(cart_pole_system(), CartPole<>::State(0.1, 0, 0, 0));
 }
 
+}  // namespace
 }  // namespace nldyn::bench

@@ -95,7 +95,10 @@ run() {  # program repetitions json
 }
 has() { [[ " $programs " == *" $1 "* && -x "$build/benchmarks/$(binary_of "$1")" ]]; }
 for program in fixed_step model_evaluation adaptive stiff allocation sensitivity; do
-  rm -f "$out/$program".*json "$out/${program}_many_methods".*json
+  # Results of an earlier run of a program run now; other programs' results are kept.
+  for candidate in "$program" "${program}_many_methods"; do
+    has "$candidate" && rm -f "$out/$candidate".*json
+  done
   if has "$program" && has "${program}_many_methods"; then
     echo "running $program and ${program}_many_methods, alternately ..." >&2
     for ((round = 1; round <= repetitions; ++round)); do

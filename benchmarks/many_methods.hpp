@@ -8,9 +8,9 @@
 // never calls it (the benchmarks) defines NLDYN_BENCH_KEEP_ALL_METHODS before including this
 // header, and the function is emitted anyway (attribute `used`). The instruction gate calls
 // it (kernel instantiate_everything) and does without the attribute, which changes g++'s
-// inlining in the rest of the unit (the gate's many-methods rk4_cart_pole: 910.4 instructions
-// per step with it, 891.4 without). The gate's many-methods kernels (gate_kernels.cpp) and
-// the many-methods builds of the fixed-step and adaptive benchmarks share this list.
+// inlining in the rest of the unit (BENCHMARKS.md, section 3). The gate's many-methods
+// kernels (gate_kernels.cpp) and the many-methods builds of the fixed-step and adaptive
+// benchmarks share this list.
 
 #include <nldyn/integrators/integrate.hpp>
 #include <nldyn/integrators/steppers/rosenbrock.hpp>

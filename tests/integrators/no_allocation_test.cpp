@@ -76,8 +76,8 @@ TEST_CASE("No heap allocation in discretised steps and their Jacobians",
   CHECK(allocations == 0);
 }
 
-TEST_CASE("Forward sensitivities allocate nothing per step",
-          "[integrators][allocation][discrete]") {
+TEMPLATE_TEST_CASE("Forward sensitivities allocate nothing per step",
+                   "[integrators][allocation][discrete]", nldyn::DormandPrince54, nldyn::Rodas4) {
   // The same run over 1 s and 20 s: the allocations (result, samples) do not grow with steps.
   const nldyn::CartPole<> model;
   const nldyn::CartPole<>::State x0(0.3, 0.0, 0.0, 0.0);
@@ -88,8 +88,8 @@ TEST_CASE("Forward sensitivities allocate nothing per step",
   auto count = [&](double t1) {
     nldyn::SensitivityResult<nldyn::CartPole<>, false> run;
     const long long allocations = nldyn::test::allocations_during([&] {
-      run = nldyn::integrate_sensitivities(nldyn::DormandPrince54{}, model,
-                                           nldyn::CartPole<>::Input(0.5), x0, 0.0, t1, options);
+      run = nldyn::integrate_sensitivities(TestType{}, model, nldyn::CartPole<>::Input(0.5), x0,
+                                           0.0, t1, options);
     });
     REQUIRE(run.ok());
     return std::make_pair(allocations, run.statistics.accepted_steps);

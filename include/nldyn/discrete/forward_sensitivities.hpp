@@ -17,12 +17,15 @@
 /// sensitivities to the accuracy of the run. The steps are those of the run without
 /// sensitivities unless `SensitivityOptions::error_control` puts the sensitivities' error in
 /// the error test (CVODES's errconS). For the explicit Runge-Kutta methods, adaptive and
-/// fixed-step. A step whose sensitivities are not finite is refused like a non-finite state;
-/// a run that ends for that reason has status `non_finite_sensitivity` and the last point
-/// where state and sensitivities were finite.
+/// fixed-step, and for the Rosenbrock methods (Rodas4, Rodas5P), whose step contains df/dx and
+/// is differentiated on dual numbers (rosenbrock_sensitivity_stepper.hpp; the model must be
+/// templated on its scalar, `cast<AD>()`). A step whose sensitivities are not finite is refused
+/// like a non-finite state; a run that ends for that reason has status `non_finite_sensitivity` and
+/// the last point where state and sensitivities were finite.
 
 #include <vector>
 
+#include "nldyn/discrete/detail/rosenbrock_sensitivity_stepper.hpp"
 #include "nldyn/discrete/detail/sensitivity_stepper.hpp"
 #include "nldyn/discrete/discretized_model.hpp"
 #include "nldyn/discrete/tangent.hpp"
@@ -82,9 +85,25 @@ struct SensitivityResult : IntegrationResult<typename Model::State> {
 };
 
 namespace detail {
-template <TangentColumns Columns, class Tableau, class Model>
+/// The forward-sensitivity stepper of each method family that has one.
+template <class Method, class Model, TangentColumns Columns>
+struct SensitivityStepperOf {
+  static_assert(sizeof(Method) == 0,
+                "integrate_sensitivities supports the explicit Runge-Kutta methods and the "
+                "Rosenbrock methods (Rodas4, Rodas5P)");
+};
+template <class Tableau, class Model, TangentColumns Columns>
+struct SensitivityStepperOf<ExplicitRungeKutta<Tableau>, Model, Columns> {
+  using type = SensitivityStepper<Tableau, Model, Columns>;
+};
+template <class Tableau, class Model, TangentColumns Columns>
+struct SensitivityStepperOf<Rosenbrock<Tableau>, Model, Columns> {
+  using type = RosenbrockSensitivityStepper<Tableau, Model, Columns>;
+};
+
+template <TangentColumns Columns, class Method, class Model>
 SensitivityResult<Model, Columns == TangentColumns::state_input_and_parameters>
-integrate_sensitivities(const ExplicitRungeKutta<Tableau>& /*method*/, const Model& model,
+integrate_sensitivities(const Method& /*method*/, const Model& model,
                         const typename Model::Input& u, const typename Model::State& x0,
                         const typename Model::Scalar& t0, const typename Model::Scalar& t1,
                         const IntegrateOptions<typename Model::Scalar>& options,
@@ -95,19 +114,20 @@ integrate_sensitivities(const ExplicitRungeKutta<Tableau>& /*method*/, const Mod
   validate_t_eval(options, t0, t1);
   const ClosedSystem<Model, ConstantInput<typename Model::Input>> system(
       model, ConstantInput<typename Model::Input>{u});
-  SensitivityStepper<Tableau, Model, Columns> stepper(options, x0, model, u, t0,
-                                                      sensitivity_options.error_control);
+  typename SensitivityStepperOf<Method, Model, Columns>::type stepper(
+      options, x0, model, u, t0, sensitivity_options.error_control);
   NoObserver no_observer;
   EventSet<> no_events;
   SensitivityResult<Model, with_parameters> result;
   static_cast<IntegrationResult<State>&>(result) =
       step_loop_with(stepper, system, x0, t0, t1, options, no_observer, no_events);
-  if (result.status == IntegrationStatus::non_finite_state && stepper.tangent_refused()) {
+  const auto& record = stepper.record();
+  if (result.status == IntegrationStatus::non_finite_state && record.tangent_refused()) {
     result.status = IntegrationStatus::non_finite_sensitivity;
   }
-  result.sensitivities = Sensitivities<Model, with_parameters>::from(stepper.tangent());
-  result.sample_sensitivities.reserve(stepper.samples().size());
-  for (const auto& tangent : stepper.samples()) {
+  result.sensitivities = Sensitivities<Model, with_parameters>::from(record.tangent());
+  result.sample_sensitivities.reserve(record.samples().size());
+  for (const auto& tangent : record.samples()) {
     result.sample_sensitivities.push_back(Sensitivities<Model, with_parameters>::from(tangent));
   }
   return result;
@@ -115,7 +135,7 @@ integrate_sensitivities(const ExplicitRungeKutta<Tableau>& /*method*/, const Mod
 }  // namespace detail
 
 /// Integrates `model` under the constant input u from (t0, x0) to t1 with an explicit
-/// Runge-Kutta `method`, returning S_x = dx/dx0 and S_u = dx/du with the result.
+/// Runge-Kutta or a Rosenbrock `method`, returning S_x = dx/dx0 and S_u = dx/du with the result.
 template <class Method, class Model>
 SensitivityResult<Model, false> integrate_sensitivities(
     const Method& method, const Model& model, const typename Model::Input& u,

@@ -253,6 +253,9 @@ class Rosenbrock {
       derivatives_current_ = false;
     }
 
+    /// The stages U_i of the last attempt (forward sensitivities differentiate them).
+    const Stages<State>& stage_values() const { return u_; }
+
    private:
     ErrorTolerances<State> tolerances_;
     detail::DifferenceIncrements<State> increments_;

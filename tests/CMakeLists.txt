@@ -75,7 +75,7 @@ nldyn_add_test(structure_preserving_test integrators/structure_preserving_test.c
 nldyn_add_test(stiffness_detection_test integrators/stiffness_detection_test.cpp)
 nldyn_add_test(stiff_no_allocation_test integrators/stiff_no_allocation_test.cpp)
 nldyn_add_test(discrete_test discrete/discretized_model_test.cpp
-  discrete/forward_sensitivities_test.cpp discrete/rosenbrock_sensitivities_test.cpp)
+  discrete/forward_sensitivities_test.cpp discrete/stiff_sensitivities_test.cpp)
 # Reliability (RELIABILITY.md): fault injection, exceptions from user code, extreme problems;
 # built again under -ffast-math and -O3 -march=native (presets fast-math, o3-native).
 nldyn_add_test(reliability_test

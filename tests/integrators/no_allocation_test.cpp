@@ -77,7 +77,8 @@ TEST_CASE("No heap allocation in discretised steps and their Jacobians",
 }
 
 TEMPLATE_TEST_CASE("Forward sensitivities allocate nothing per step",
-                   "[integrators][allocation][discrete]", nldyn::DormandPrince54, nldyn::Rodas4) {
+                   "[integrators][allocation][discrete]", nldyn::DormandPrince54, nldyn::Rodas4,
+                   nldyn::RadauIIA5) {
   // The same run over 1 s and 20 s: the allocations (result, samples) do not grow with steps.
   const nldyn::CartPole<> model;
   const nldyn::CartPole<>::State x0(0.3, 0.0, 0.0, 0.0);

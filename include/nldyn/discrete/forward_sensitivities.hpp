@@ -19,12 +19,15 @@
 /// the error test (CVODES's errconS). For the explicit Runge-Kutta methods, adaptive and
 /// fixed-step, and for the Rosenbrock methods (Rodas4, Rodas5P), whose step contains df/dx and
 /// is differentiated on dual numbers (rosenbrock_sensitivity_stepper.hpp; the model must be
-/// templated on its scalar, `cast<AD>()`). A step whose sensitivities are not finite is refused
-/// like a non-finite state; a run that ends for that reason has status `non_finite_sensitivity` and
-/// the last point where state and sensitivities were finite.
+/// templated on its scalar, `cast<AD>()`), and for RadauIIA5, whose converged collocation
+/// system is differentiated by the implicit-function theorem (radau_sensitivity_stepper.hpp). A
+/// step whose sensitivities are not finite is refused like a non-finite state; a run that ends for
+/// that reason has status `non_finite_sensitivity` and the last point where state and sensitivities
+/// were finite.
 
 #include <vector>
 
+#include "nldyn/discrete/detail/radau_sensitivity_stepper.hpp"
 #include "nldyn/discrete/detail/rosenbrock_sensitivity_stepper.hpp"
 #include "nldyn/discrete/detail/sensitivity_stepper.hpp"
 #include "nldyn/discrete/discretized_model.hpp"
@@ -89,8 +92,8 @@ namespace detail {
 template <class Method, class Model, TangentColumns Columns>
 struct SensitivityStepperOf {
   static_assert(sizeof(Method) == 0,
-                "integrate_sensitivities supports the explicit Runge-Kutta methods and the "
-                "Rosenbrock methods (Rodas4, Rodas5P)");
+                "integrate_sensitivities supports the explicit Runge-Kutta methods, the "
+                "Rosenbrock methods (Rodas4, Rodas5P) and RadauIIA5");
 };
 template <class Tableau, class Model, TangentColumns Columns>
 struct SensitivityStepperOf<ExplicitRungeKutta<Tableau>, Model, Columns> {
@@ -99,6 +102,10 @@ struct SensitivityStepperOf<ExplicitRungeKutta<Tableau>, Model, Columns> {
 template <class Tableau, class Model, TangentColumns Columns>
 struct SensitivityStepperOf<Rosenbrock<Tableau>, Model, Columns> {
   using type = RosenbrockSensitivityStepper<Tableau, Model, Columns>;
+};
+template <class Model, TangentColumns Columns>
+struct SensitivityStepperOf<RadauIIA5, Model, Columns> {
+  using type = RadauSensitivityStepper<Model, Columns>;
 };
 
 template <TangentColumns Columns, class Method, class Model>
@@ -135,7 +142,8 @@ integrate_sensitivities(const Method& /*method*/, const Model& model,
 }  // namespace detail
 
 /// Integrates `model` under the constant input u from (t0, x0) to t1 with an explicit
-/// Runge-Kutta or a Rosenbrock `method`, returning S_x = dx/dx0 and S_u = dx/du with the result.
+/// Runge-Kutta, a Rosenbrock or the Radau IIA `method`, returning S_x = dx/dx0 and S_u = dx/du with
+/// the result.
 template <class Method, class Model>
 SensitivityResult<Model, false> integrate_sensitivities(
     const Method& method, const Model& model, const typename Model::Input& u,

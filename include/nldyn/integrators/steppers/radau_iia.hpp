@@ -205,18 +205,7 @@ class RadauIIA5 {
     bool complete(System& system, const Scalar& /*t*/, const State& /*x*/, const Scalar& /*h*/,
                   const Scalar& t_new, const State& x_new, bool last, bool /*interpolate*/,
                   IntegrationStatistics& stats) {
-      // Divided differences of the collocation polynomial through (c_i - 1, Z_i - Z_3), in
-      // the variable s = (t - t_new) / h (RADAU5's CONT).
-      constexpr Real c1 = static_cast<Real>(tableau_type::c1);
-      constexpr Real c2m1 = static_cast<Real>(tableau_type::c2m1);
-      constexpr Real c1m1 = static_cast<Real>(tableau_type::c1m1);
-      constexpr Real c1mc2 = static_cast<Real>(tableau_type::c1mc2);
-      cont1_ = (z2_ - z3_) / c2m1;
-      argument_ = (z1_ - z2_) / c1mc2;  // AK
-      estimate_ = z1_ / c1;             // ACONT3
-      estimate_ = (argument_ - estimate_) / static_cast<Real>(tableau_type::c2);
-      cont2_ = (argument_ - cont1_) / c1m1;
-      cont3_ = cont2_ - estimate_;
+      collocation_differences(z1_, z2_, z3_, cont1_, cont2_, cont3_);
       if (last) return true;
       f_end_ = system(t_new, x_new);
       ++stats.rhs_evaluations;
@@ -246,15 +235,43 @@ class RadauIIA5 {
       attempted_ = false;
     }
 
+    /// The divided differences of the collocation polynomial through (c_i - 1, Z_i - Z_3) in
+    /// the variable s = (t - t_new) / h (RADAU5's CONT), of the stage increments Z_i of states
+    /// or of their tangents (forward sensitivities).
+    template <class Z>
+    static void collocation_differences(const Z& z1, const Z& z2, const Z& z3, Z& cont1, Z& cont2,
+                                        Z& cont3) {
+      constexpr Real c1 = static_cast<Real>(tableau_type::c1);
+      constexpr Real c2 = static_cast<Real>(tableau_type::c2);
+      constexpr Real c2m1 = static_cast<Real>(tableau_type::c2m1);
+      constexpr Real c1m1 = static_cast<Real>(tableau_type::c1m1);
+      constexpr Real c1mc2 = static_cast<Real>(tableau_type::c1mc2);
+      cont1 = (z2 - z3) / c2m1;
+      cont2 = ((z1 - z2) / c1mc2 - cont1) / c1m1;
+      cont3 = cont2 - ((z1 - z2) / c1mc2 - z1 / c1) / c2;
+    }
+
+    /// p(s) - p(0) for the collocation polynomial with divided differences cont1..3.
+    template <class Z>
+    static Z collocation_polynomial(const Scalar& s, const Z& cont1, const Z& cont2,
+                                    const Z& cont3) {
+      constexpr Real c2m1 = static_cast<Real>(tableau_type::c2m1);
+      constexpr Real c1m1 = static_cast<Real>(tableau_type::c1m1);
+      Z result = s * (cont1 + (s - c2m1) * (cont2 + (s - c1m1) * cont3));
+      return result;
+    }
+
+    /// The stage increments Z_i = Y_i - x (i = 0, 1, 2) of the last attempt.
+    const State& stage_increment(int i) const { return i == 0 ? z1_ : (i == 1 ? z2_ : z3_); }
+    /// The LU of gamma/h I - J that the error estimate solves with.
+    const Eigen::PartialPivLU<Jacobian>& error_factorization() const { return real_lu_; }
+
    private:
     static constexpr Real kKeepJacobian = Real(1e-3);  // RADAU5's THET
 
     /// p(s) - x_new for the last completed step's collocation polynomial p.
     State polynomial(const Scalar& s) const {
-      constexpr Real c2m1 = static_cast<Real>(tableau_type::c2m1);
-      constexpr Real c1m1 = static_cast<Real>(tableau_type::c1m1);
-      State result = s * (cont1_ + (s - c2m1) * (cont2_ + (s - c1m1) * cont3_));
-      return result;
+      return collocation_polynomial(s, cont1_, cont2_, cont3_);
     }
 
     Scalar clamp_quotient(const Scalar& quot) const {

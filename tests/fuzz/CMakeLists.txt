@@ -9,7 +9,8 @@ set(nldyn_fuzz_harnesses
   model_evaluation
   integrate
   events
-  switched)
+  switched
+  discrete)
 
 foreach(harness IN LISTS nldyn_fuzz_harnesses)
   set(source "${CMAKE_CURRENT_SOURCE_DIR}/${harness}_fuzz.cpp")

@@ -96,9 +96,12 @@ void visit_friction(std::size_t law, Next& next, Visitor&& visitor) {
   }
 }
 
+/// The models other than the mass-springs (kinds 0 ... kOtherModels - 1): the pendulum's three
+/// constructors, the cart-poles and Duffing, for harnesses that instantiate much per model.
 template <class Next, class Visitor>
-void visit_model(std::size_t kind, Next& next, Visitor&& visitor) {
-  switch (kind) {
+void visit_smooth_model(std::size_t kind, Next& next, Visitor&& visitor) {
+  const std::size_t k = kind % kOtherModels;
+  switch (k) {
     case 0: {
       PendulumParameters<> p;
       p.a = next();
@@ -113,7 +116,7 @@ void visit_model(std::size_t kind, Next& next, Visitor&& visitor) {
       p.length = next();
       p.friction = next();
       p.gravity = next();
-      if (kind == 2) return visitor(Pendulum<>::in_seconds(p));
+      if (k == 2) return visitor(Pendulum<>::in_seconds(p));
       const double nominal = next();
       return visitor(Pendulum<>::normalized(p, nominal));
     }
@@ -126,7 +129,7 @@ void visit_model(std::size_t kind, Next& next, Visitor&& visitor) {
       p.inertia = next();
       p.cart_friction = next();
       p.gravity = next();
-      if (kind == 3) return visitor(CartPole<>(p));
+      if (k == 3) return visitor(CartPole<>(p));
       return visitor(CartPoleReduced<>(p));
     }
     case 5: {
@@ -137,7 +140,7 @@ void visit_model(std::size_t kind, Next& next, Visitor&& visitor) {
       p.gravity = next();
       return visitor(CartPoleReduced<>(p));
     }
-    case 6: {
+    default: {
       DuffingParameters<> p;
       p.mass = next();
       p.damping = next();
@@ -145,17 +148,20 @@ void visit_model(std::size_t kind, Next& next, Visitor&& visitor) {
       p.nonlinearity = next();
       return visitor(Duffing<>(p));
     }
-    default: {
-      const std::size_t combination = (kind - kOtherModels) % (kSpringLaws * kFrictionLaws);
-      MassSpringParameters<> p;
-      p.mass = next();
-      p.gravity = next();
-      return visit_spring(combination / kFrictionLaws, next, [&](auto spring) {
-        visit_friction(combination % kFrictionLaws, next,
-                       [&](auto friction) { visitor(make_mass_spring(p, spring, friction)); });
-      });
-    }
   }
+}
+
+template <class Next, class Visitor>
+void visit_model(std::size_t kind, Next& next, Visitor&& visitor) {
+  if (kind < kOtherModels) return visit_smooth_model(kind, next, visitor);
+  const std::size_t combination = (kind - kOtherModels) % (kSpringLaws * kFrictionLaws);
+  MassSpringParameters<> p;
+  p.mass = next();
+  p.gravity = next();
+  visit_spring(combination / kFrictionLaws, next, [&](auto spring) {
+    visit_friction(combination % kFrictionLaws, next,
+                   [&](auto friction) { visitor(make_mass_spring(p, spring, friction)); });
+  });
 }
 
 }  // namespace nldyn::fuzz

@@ -21,7 +21,7 @@ seed="${3:-}"
 # Executions per second of each harness on an idle 2-core machine (RELIABILITY.md), to turn
 # seconds into a run count when a seed is given.
 declare -A rate=([model_construction]=19000 [model_evaluation]=19000 [integrate]=2000
-                 [events]=1500 [switched]=1000)
+                 [events]=1500 [switched]=1000 [discrete]=1000)
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1"
@@ -29,7 +29,7 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 
 status=0
 printf '%-20s %12s %10s %8s %8s\n' harness executions exec/s corpus coverage
-for harness in model_construction model_evaluation integrate events switched; do
+for harness in model_construction model_evaluation integrate events switched discrete; do
   fuzzer="$build/tests/fuzz/${harness}_fuzzer"
   corpus="$root/tests/fuzz/corpus/$harness"
   mkdir -p "$scratch/$harness" "$scratch/$harness-artifacts"

@@ -48,7 +48,11 @@ pybind11_add_module(nldyn_python MODULE NO_EXTRAS
   src/switched.cpp
   src/integrate_2.cpp
   src/integrate_4.cpp
-  src/integrate_dynamic.cpp)
+  src/integrate_dynamic.cpp
+  src/discrete.cpp
+  src/discrete_2.cpp
+  src/discrete_4.cpp
+  src/discrete_models.cpp)
 target_link_libraries(nldyn_python PRIVATE nldyn::nldyn)
 nldyn_set_warnings(nldyn_python)
 set_target_properties(nldyn_python PROPERTIES

@@ -18,11 +18,13 @@ C++ std::invalid_argument becomes ValueError with the same message; a numerical 
 from ._nldyn import *  # noqa: F401,F403
 from ._nldyn import (  # noqa: F401
     CosineSignal,
+    DiscretizedModel,
     Event,
     EventDirection,
     IntegrationResult,
     IntegrationStatus,
     Model,
+    exact_discretization,
     integrate,
     integrate_switched,
     methods,

@@ -94,6 +94,40 @@ class CoulombViscousFriction():
     """F_f = mu_k N sign(v) + c v (dry)."""
     def __init__(self: CoulombViscousFriction, kinetic_coefficient: float, viscous_coefficient: float = 0.0) -> None: ...
 
+class DiscretizedModel():
+    """The discrete-time model x+ = Phi_h(x, u) of a model under a fixed-step method, with
+the input held over the step (zero-order hold), and the exact Jacobians of that map.
+
+DiscretizedModel(method, model, h, substeps=1): method is a fixed-step method's C++ name
+("RungeKutta4", "Heun", "BackwardEuler", "SemiImplicitEuler", "StormerVerlet", ...); a step
+of h is taken as `substeps` method steps of h / substeps. The Jacobians A = dx+/dx,
+B = dx+/du (and P = dx+/dp for the model's parameter_vector()) are the derivatives of the
+numerical map itself (internal differentiation through the method's stages with the model's
+analytic Jacobians), not of the exact flow and not finite differences. The implicit
+methods solve each step's equations to rounding. Raises ValueError for an unknown or adaptive
+method, h not finite and > 0, substeps < 1, or a StickSlipMassSpring (not a smooth map)."""
+    def __init__(self: DiscretizedModel, method: str, model: Model, h: float, substeps: int = 1) -> None: ...
+    def step(self: DiscretizedModel, x: numpy.ndarray, u: object = None) -> tuple:
+        """(x+, status): one step from x with u held (None: zero). A refused step (a non-finite
+result, the model's domain left, an implicit step's equations not solved) returns x
+with its status."""
+    def step_and_jacobians(self: DiscretizedModel, x: numpy.ndarray, u: object = None, parameters: bool = False) -> tuple:
+        """(x+, A, B, status), or (x+, A, B, P, status) with parameters=True: the step and
+A = dx+/dx, B = dx+/du, P = dx+/dp (p = the model's parameter_vector()). A refused
+step returns x, A = I, B = 0 (P = 0) with its status."""
+    @property
+    def method(self) -> str: ...
+    @property
+    def h(self) -> float: ...
+    @property
+    def substeps(self) -> int: ...
+    @property
+    def state_dim(self) -> int: ...
+    @property
+    def input_dim(self) -> int: ...
+    @property
+    def parameter_dim(self) -> int: ...
+
 class Duffing(Model):
     """Duffing's oscillator, Khalil (A.5): m y'' + c y' + k y + k a^2 y^3 = u.
 
@@ -496,6 +530,11 @@ class SwitchedIntegrationResult():
     @property
     def switches(self) -> List[ModeSwitch]: ...
 
+def exact_discretization(A: numpy.ndarray, B: numpy.ndarray, h: float) -> tuple:
+    """(A_d, B_d) = (exp(A h), int_0^h exp(A s) ds B): the exact zero-order-hold
+discretisation of x' = A x + B u, from one exponential of [[A, B], [0, 0]] h (Van Loan
+1978). A is n x n (n <= 6), B n x m (m <= 3; a 1-d B is one column). Raises ValueError
+for h not finite and > 0, non-finite entries or wrong shapes."""
 def integrate(method: str, system: object, x0: numpy.ndarray, t_span: Tuple[float, float], *, dt: object = None, rtol: object = None, atol: object = None, t_eval: object = None, u: object = None, signal: object = None, feedback: object = None, feedback_gain: object = None, jacobian: object = None, events: Iterable = (), max_step: object = None, max_steps: object = None, record_steps: bool = False) -> IntegrationResult:
     """Integrate a model or a Python right-hand side from t_span[0] to t_span[1].
 

@@ -11,4 +11,7 @@ namespace nldyn::python {
 /// The model classes, the spring and friction laws, Equilibrium and Linearization.
 void bind_models(pybind11::module_& m);
 
+/// DiscretizedModel and exact_discretization.
+void bind_discrete(pybind11::module_& m);
+
 }  // namespace nldyn::python

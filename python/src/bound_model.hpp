@@ -13,6 +13,7 @@
 #include <utility>
 #include <variant>
 
+#include "discrete_map.hpp"
 #include "model_system.hpp"
 #include "run_integration.hpp"
 
@@ -58,6 +59,9 @@ class AnyModel {
   virtual int input_dim() const = 0;
   /// Integrates the model closed with `input` as `request` says.
   virtual RunResult integrate(const RunRequest& request, const InputSpec& input) const = 0;
+  /// The discrete-time model of the fixed-step `method` with step h (discrete_map.hpp).
+  virtual std::unique_ptr<DiscreteMap> discretize(const std::string& method, double h,
+                                                  int substeps) const = 0;
 };
 
 template <class Model>
@@ -82,6 +86,10 @@ class BoundModel final : public AnyModel {
   RunResult integrate(const RunRequest& request, const InputSpec& input) const override {
     return with_model(holder_,
                       [&](const auto& model) { return integrate_model(model, request, input); });
+  }
+  std::unique_ptr<DiscreteMap> discretize(const std::string& method, double h,
+                                          int substeps) const override {
+    return discretize_holder(holder_, method, h, substeps);
   }
 
  private:

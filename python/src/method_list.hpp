@@ -10,6 +10,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "nldyn/integrators/stepper.hpp"
 #include "nldyn/integrators/steppers/explicit_runge_kutta.hpp"
 #include "nldyn/integrators/steppers/implicit_fixed_step.hpp"
 #include "nldyn/integrators/steppers/rosenbrock.hpp"
@@ -66,15 +67,26 @@ inline std::string joined_method_names() {
   return names;
 }
 
+/// The names of the fixed-step methods (those a discretised model takes).
+inline std::string fixed_step_method_names() {
+  std::string names;
+#define NLDYN_PYTHON_FIXED_STEP_NAME(M) \
+  if (!is_adaptive_v<M>) names += (names.empty() ? "" : ", ") + std::string(#M);
+  NLDYN_PYTHON_METHODS(NLDYN_PYTHON_FIXED_STEP_NAME)
+#undef NLDYN_PYTHON_FIXED_STEP_NAME
+  return names;
+}
+
 /// Calls visitor(Method{}) for the method named `name`; throws std::invalid_argument
-/// listing the known names otherwise.
+/// naming `where` and listing the known names otherwise.
 template <class Visitor>
-auto visit_method(const std::string& name, Visitor&& visitor) {
+auto visit_method(const std::string& name, Visitor&& visitor,
+                  const char* where = "nldyn.integrate") {
 #define NLDYN_PYTHON_METHOD_CASE(M) \
   if (name == #M) return visitor(M{});
   NLDYN_PYTHON_METHODS(NLDYN_PYTHON_METHOD_CASE)
 #undef NLDYN_PYTHON_METHOD_CASE
-  throw std::invalid_argument("nldyn.integrate: method '" + name +
+  throw std::invalid_argument(std::string(where) + ": method '" + name +
                               "' is unknown; the methods are " + joined_method_names());
 }
 

@@ -54,6 +54,14 @@ pybind11_add_module(nldyn_python MODULE NO_EXTRAS
   src/discrete_4.cpp
   src/discrete_models.cpp)
 target_link_libraries(nldyn_python PRIVATE nldyn::nldyn)
+# The vectorised environments step on the batch layer, which needs xsimd.
+if(TARGET nldyn_batch)
+  target_sources(nldyn_python PRIVATE src/environments.cpp)
+  target_link_libraries(nldyn_python PRIVATE nldyn::batch)
+  target_compile_definitions(nldyn_python PRIVATE NLDYN_PYTHON_ENVIRONMENTS=1)
+else()
+  message(STATUS "nldyn: the Python module's vectorised environments need xsimd (libxsimd-dev)")
+endif()
 nldyn_set_warnings(nldyn_python)
 set_target_properties(nldyn_python PROPERTIES
   OUTPUT_NAME _nldyn
@@ -62,7 +70,7 @@ set_target_properties(nldyn_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/nldyn")
 
 # The package next to the extension, so that PYTHONPATH=<build>/python imports it.
-set(nldyn_python_package_files __init__.py _nldyn.pyi py.typed)
+set(nldyn_python_package_files __init__.py _nldyn.pyi py.typed vector_env.py)
 foreach(file IN LISTS nldyn_python_package_files)
   configure_file(nldyn/${file} "${CMAKE_CURRENT_BINARY_DIR}/nldyn/${file}" COPYONLY)
 endforeach()

@@ -11,10 +11,19 @@ C++ library by its C++ name, over numpy arrays::
                              rtol=1e-8, atol=1e-10, t_eval=numpy.linspace(0, 20, 201))
     result.times, result.states   # (201,), (201, 2)
 
+Discretised models give the step map of a fixed-step method with its exact Jacobians, and
+the vectorised environments (nldyn.vector_env) have gymnasium's vector API::
+
+    plant = nldyn.DiscretizedModel("RungeKutta4", nldyn.CartPole(), 0.02)
+    x_next, A, B, status = plant.step_and_jacobians(x, u)
+    env = nldyn.CartPoleVectorEnv(1024, seed=0)
+    obs, info = env.reset(seed=42)
+
 C++ std::invalid_argument becomes ValueError with the same message; a numerical failure is
 ``result.status`` with the last good point in ``result.t``, ``result.x``.
 """
 
+from . import _nldyn
 from ._nldyn import *  # noqa: F401,F403
 from ._nldyn import (  # noqa: F401
     CosineSignal,
@@ -29,6 +38,11 @@ from ._nldyn import (  # noqa: F401
     integrate_switched,
     methods,
 )
+
+if hasattr(_nldyn, "PendulumVectorEnv"):  # the batch layer (xsimd) was found at build time
+    from .vector_env import (  # noqa: F401
+        Bounds, CartPoleVectorEnv, PendulumVectorEnv, register_with_gymnasium)
+    register_with_gymnasium()
 
 
 def MassSpring(spring=None, friction=None, mass=1.0, gravity=9.81):

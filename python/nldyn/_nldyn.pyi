@@ -75,6 +75,33 @@ class CartPoleReduced(Model):
     def jacobian_p(self: CartPoleReduced, x: numpy.ndarray, u: object = None) -> numpy.ndarray:
         """df/dp at (x, u), p = parameter_vector()."""
 
+class CartPoleVectorEnv():
+    """num_envs cart-poles with gymnasium CartPole-v1's semantics (nldyn::rl::CartPoleEnv).
+
+Observation (y, y', theta, theta'); action 0 pushes left (-10 N), 1 right (+10 N);
+reward 1 per step; terminated when |y| > 2.4 or |theta| > 12 degrees; truncated after
+max_episode_steps (500); tau = 0.02. kinematics 'euler' (gym's default), 'semi-implicit
+euler' or 'rk4'. Reset uniform in [-0.05, 0.05)^4. Arrays are float64."""
+    def __init__(self: CartPoleVectorEnv, num_envs: int, *, seed: object = None, kinematics: str = 'euler', autoreset_mode: str = 'next_step', max_episode_steps: int = 500, copy: bool = True) -> None: ...
+    def reset(self: CartPoleVectorEnv, *, seed: object = None, options: object = None) -> tuple:
+        """(obs, info): every sub-environment reset; sub-environment i draws from the stream
+(seed, i), so a seed reproduces the episode starts exactly (None: a fresh seed)."""
+    def step(self: object, actions: object) -> tuple:
+        """(obs, reward, terminated, truncated, info) after one step of every sub-environment,
+with the autoreset of `autoreset_mode`. Bad actions raise ValueError."""
+    @property
+    def num_envs(self) -> int: ...
+    @property
+    def states(self) -> numpy.ndarray: ...
+    @property
+    def kinematics(self) -> str: ...
+    @property
+    def autoreset_mode(self) -> str: ...
+    @property
+    def max_episode_steps(self) -> int: ...
+    @property
+    def copy(self) -> bool: ...
+
 class CosineSignal():
     """u(t) = amplitude cos(frequency t + phase), evaluated in C++."""
     def __init__(self: CosineSignal, amplitude: float = 1.0, frequency: float = 1.0, phase: float = 0.0) -> None: ...
@@ -418,6 +445,35 @@ Raises ValueError unless a > 0, b >= 0 and c is finite."""
     def b(self) -> float: ...
     @property
     def c(self) -> float: ...
+
+class PendulumVectorEnv():
+    """num_envs pendulums with gymnasium Pendulum-v1's semantics (nldyn::rl::PendulumEnv).
+
+Observation (cos th, sin th, thdot), th from the upright; action the torque, clipped to
+[-2, 2]; reward -(angle_normalize(th)^2 + 0.1 thdot^2 + 0.001 u^2) on the state before
+the step; never terminated; truncated after max_episode_steps (200). dt = 0.05, g = 10,
+m = l = 1; kinematics 'euler' is gym's update (speed clipped to [-8, 8] before the angle
+step), 'rk4' classic Runge-Kutta 4 of the continuous model, then the speed clipped.
+Reset uniform in [-pi, pi) x [-1, 1). Arrays are float64."""
+    def __init__(self: PendulumVectorEnv, num_envs: int, *, seed: object = None, kinematics: str = 'euler', autoreset_mode: str = 'next_step', max_episode_steps: int = 200, copy: bool = True) -> None: ...
+    def reset(self: PendulumVectorEnv, *, seed: object = None, options: object = None) -> tuple:
+        """(obs, info): every sub-environment reset; sub-environment i draws from the stream
+(seed, i), so a seed reproduces the episode starts exactly (None: a fresh seed)."""
+    def step(self: object, actions: object) -> tuple:
+        """(obs, reward, terminated, truncated, info) after one step of every sub-environment,
+with the autoreset of `autoreset_mode`. Bad actions raise ValueError."""
+    @property
+    def num_envs(self) -> int: ...
+    @property
+    def states(self) -> numpy.ndarray: ...
+    @property
+    def kinematics(self) -> str: ...
+    @property
+    def autoreset_mode(self) -> str: ...
+    @property
+    def max_episode_steps(self) -> int: ...
+    @property
+    def copy(self) -> bool: ...
 
 class RegularizedFriction():
     """A dry law with sign(v) smoothed to tanh(v / width): a smooth friction law."""

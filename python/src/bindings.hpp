@@ -14,4 +14,9 @@ void bind_models(pybind11::module_& m);
 /// DiscretizedModel and exact_discretization.
 void bind_discrete(pybind11::module_& m);
 
+#if NLDYN_PYTHON_ENVIRONMENTS
+/// The vectorised environments (needs the batch layer, i.e. xsimd).
+void bind_environments(pybind11::module_& m);
+#endif
+
 }  // namespace nldyn::python

@@ -342,6 +342,9 @@ PYBIND11_MODULE(_nldyn, m) {
   bind_inputs_and_events(m);
   bind_models(m);
   bind_discrete(m);
+#if NLDYN_PYTHON_ENVIRONMENTS
+  bind_environments(m);
+#endif
   m.def("methods", &method_names, "The C++ names of every integration method.");
   m.def("integrate", &integrate, py::arg("method"), py::arg("system"), py::arg("x0"),
         py::arg("t_span"), py::kw_only(), py::arg("dt") = py::none(), py::arg("rtol") = py::none(),

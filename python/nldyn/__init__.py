@@ -71,3 +71,9 @@ def record_event(g, direction=EventDirection.both):
 def terminal_event(g, direction=EventDirection.both, occurrences=1):
     """An event that stops the integration at its `occurrences`-th crossing."""
     return Event(g, direction, max(1, int(occurrences)))
+
+
+def reset_event(g, reset, direction=EventDirection.both):
+    """An event whose reset(t, x) returns the state the integration continues from at each
+    zero crossing of g(t, x) (None stops it there), e.g. a bouncing ball's impact law."""
+    return Event(g, direction, 0, reset)

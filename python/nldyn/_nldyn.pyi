@@ -206,14 +206,16 @@ class Equilibrium():
     def name(self) -> str: ...
 
 class Event():
-    """A zero crossing of g(t, x) to locate: its direction, and after how many occurrences it stops the run (0: never)."""
-    def __init__(self: Event, g: object, direction: EventDirection = ..., stop_after: int = 0) -> None: ...
+    """A zero crossing of g(t, x) to locate: its direction, after how many occurrences it stops the run (0: never), and reset(t, x), which returns the state the run continues from at each crossing (None: stop there), as for a bouncing ball's impact law."""
+    def __init__(self: Event, g: object, direction: EventDirection = ..., stop_after: int = 0, reset: object = None) -> None: ...
     @property
     def g(self) -> object: ...
     @property
     def direction(self) -> EventDirection: ...
     @property
     def stop_after(self) -> int: ...
+    @property
+    def reset(self) -> object: ...
 
 class EventDirection():
     """Which zero crossings of g count.
@@ -606,7 +608,9 @@ u: a constant input (float or array) or nldyn.CosineSignal(A, w, phase) (no Pyth
 signal: u(t) as a Python callable; feedback: u(t, x) as a Python callable, with
     feedback_gain du/dx(t, x) for an exact closed-loop Jacobian.
 events: up to 4 nldyn.Event objects or callables g(t, x) (SciPy's `terminal` and
-    `direction` attributes are honoured).
+    `direction` attributes are honoured). An Event with reset(t, x) -> new state restarts
+    the run from the state it returns (nldyn.reset_event); with one in the run, every
+    located event ends its step there.
 max_step, max_steps: limits of the adaptive step and of the number of steps.
 record_steps: record every accepted step in result.times / result.states.
 

@@ -183,7 +183,9 @@ u: a constant input (float or array) or nldyn.CosineSignal(A, w, phase) (no Pyth
 signal: u(t) as a Python callable; feedback: u(t, x) as a Python callable, with
     feedback_gain du/dx(t, x) for an exact closed-loop Jacobian.
 events: up to 4 nldyn.Event objects or callables g(t, x) (SciPy's `terminal` and
-    `direction` attributes are honoured).
+    `direction` attributes are honoured). An Event with reset(t, x) -> new state restarts
+    the run from the state it returns (nldyn.reset_event); with one in the run, every
+    located event ends its step there.
 max_step, max_steps: limits of the adaptive step and of the number of steps.
 record_steps: record every accepted step in result.times / result.states.
 
@@ -309,9 +311,11 @@ void bind_inputs_and_events(py::module_& m) {
       .def_readonly("phase", &CosineSignal<double>::phase)
       .def("__call__", &CosineSignal<double>::operator(), py::arg("t"));
   py::class_<EventSpec>(m, "Event",
-                        "A zero crossing of g(t, x) to locate: its direction, and after how "
-                        "many occurrences it stops the run (0: never).")
-      .def(py::init([](py::object g, EventDirection direction, int stop_after) {
+                        "A zero crossing of g(t, x) to locate: its direction, after how many "
+                        "occurrences it stops the run (0: never), and reset(t, x), which returns "
+                        "the state the run continues from at each crossing (None: stop there), "
+                        "as for a bouncing ball's impact law.")
+      .def(py::init([](py::object g, EventDirection direction, int stop_after, py::object reset) {
              if (!PyCallable_Check(g.ptr())) {
                throw std::invalid_argument("nldyn.Event: g must be a callable g(t, x)");
              }
@@ -320,12 +324,20 @@ void bind_inputs_and_events(py::module_& m) {
                    "nldyn.Event: stop_after = " + std::to_string(stop_after) +
                    " is invalid: it must be >= 0");
              }
-             return EventSpec{std::move(g), direction, stop_after};
+             if (!reset.is_none() && !PyCallable_Check(reset.ptr())) {
+               throw std::invalid_argument(
+                   "nldyn.Event: reset must be None or a callable reset(t, x) -> new state");
+             }
+             return EventSpec{std::move(g), direction, stop_after, null_if_none(reset)};
            }),
-           py::arg("g"), py::arg("direction") = EventDirection::both, py::arg("stop_after") = 0)
+           py::arg("g"), py::arg("direction") = EventDirection::both, py::arg("stop_after") = 0,
+           py::arg("reset") = py::none())
       .def_readonly("g", &EventSpec::g)
       .def_readonly("direction", &EventSpec::direction)
-      .def_readonly("stop_after", &EventSpec::stop_after);
+      .def_readonly("stop_after", &EventSpec::stop_after)
+      .def_property_readonly(
+          "reset", [](const EventSpec& e) { return e.reset ? e.reset : py::object(py::none()); },
+          "reset(t, x) -> the state to continue from (None: stop), or None.");
 }
 
 }  // namespace

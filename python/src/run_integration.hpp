@@ -27,12 +27,14 @@ namespace nldyn::python {
 /// The most events one integration takes (each is a slot of a fixed-size event set).
 inline constexpr std::size_t kMaxEvents = 4;
 
-/// An event given from Python: g(t, x) -> float, its direction, and after how many
-/// occurrences it stops the run (0: never).
+/// An event given from Python: g(t, x) -> float, its direction, after how many
+/// occurrences it stops the run (0: never), and optionally reset(t, x) -> the state the run
+/// continues from (None: stop there).
 struct EventSpec {
   pybind11::object g;
   EventDirection direction = EventDirection::both;
   int stop_after = 0;
+  pybind11::object reset;  ///< the null object when the event changes nothing
 };
 
 /// Everything of an integration but the system.

@@ -52,7 +52,9 @@ pybind11_add_module(nldyn_python MODULE NO_EXTRAS
   src/discrete.cpp
   src/discrete_2.cpp
   src/discrete_4.cpp
-  src/discrete_models.cpp)
+  src/discrete_models.cpp
+  src/sensitivities_2.cpp
+  src/sensitivities_4.cpp)
 target_link_libraries(nldyn_python PRIVATE nldyn::nldyn)
 # The vectorised environments step on the batch layer, which needs xsimd.
 if(TARGET nldyn_batch)

@@ -35,6 +35,7 @@ from ._nldyn import (  # noqa: F401
     Model,
     exact_discretization,
     integrate,
+    integrate_sensitivities,
     integrate_switched,
     methods,
 )

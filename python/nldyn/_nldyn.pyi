@@ -481,6 +481,35 @@ class RegularizedFriction():
     """A dry law with sign(v) smoothed to tanh(v / width): a smooth friction law."""
     def __init__(self: RegularizedFriction, law: object, width: float) -> None: ...
 
+class SensitivityResult():
+    """What integrate_sensitivities returns: the run and its sensitivities."""
+    @property
+    def status(self) -> IntegrationStatus: ...
+    @property
+    def ok(self) -> bool: ...
+    @property
+    def t(self) -> float: ...
+    @property
+    def x(self) -> numpy.ndarray: ...
+    @property
+    def times(self) -> numpy.ndarray: ...
+    @property
+    def states(self) -> numpy.ndarray: ...
+    @property
+    def statistics(self) -> IntegrationStatistics: ...
+    @property
+    def S_x(self) -> numpy.ndarray: ...
+    @property
+    def S_u(self) -> numpy.ndarray: ...
+    @property
+    def S_p(self) -> object: ...
+    @property
+    def sample_S_x(self) -> numpy.ndarray: ...
+    @property
+    def sample_S_u(self) -> numpy.ndarray: ...
+    @property
+    def sample_S_p(self) -> object: ...
+
 class SmoothMassSpring(Model):
     """The mass-spring m y'' + F_f(y') + g(y) = F (Khalil A.2) with a smooth friction law.
 
@@ -616,6 +645,21 @@ record_steps: record every accepted step in result.times / result.states.
 
 Returns an IntegrationResult; a numerical failure is a status (result.ok is False) with
 the last good point in result.t, result.x. Bad arguments raise ValueError."""
+def integrate_sensitivities(method: str, model: Model, x0: numpy.ndarray, t_span: Tuple[float, float], *, dt: object = None, rtol: object = None, atol: object = None, t_eval: object = None, u: object = None, max_step: object = None, max_steps: object = None, parameters: bool = False, error_control: bool = False) -> SensitivityResult:
+    """Integrate a model under a constant input with its forward sensitivities.
+
+method: an explicit adaptive Runge-Kutta method ("DormandPrince54", "Tsitouras54",
+    "DormandPrince853", "Verner76", "Verner98", "BogackiShampine32").
+model: a smooth nldyn model; x0, t_span, dt, rtol, atol, t_eval, max_step, max_steps as for
+    integrate; u: the constant input (float or array; default zero).
+parameters: also S_p = dx/dp for the model's parameter_vector().
+error_control: put the sensitivities' error in the step's error test (CVODES's errconS);
+    off, the steps are those of the same run without sensitivities.
+
+Returns a SensitivityResult: the run (status, t, x, times, states, statistics) with
+S_x = dx(t)/dx0, S_u = dx(t)/du (and S_p) at t and, stacked one per sample,
+sample_S_x, sample_S_u (sample_S_p) at the t_eval times. They are the derivatives of the
+discrete solution on the accepted steps (internal differentiation through the stages)."""
 def integrate_switched(method: str, model: StickSlipMassSpring, x0: numpy.ndarray, t_span: Tuple[float, float], *, dt: object = None, rtol: object = None, atol: object = None, t_eval: object = None, u: object = None, signal: object = None, max_step: object = None, max_steps: object = None, record_steps: bool = False) -> SwitchedIntegrationResult:
     """Integrate a StickSlipMassSpring exactly as a hybrid system (stick, slip, break away):
 one smooth run per mode, switches located as events. Arguments as for integrate."""

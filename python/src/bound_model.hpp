@@ -16,6 +16,7 @@
 #include "discrete_map.hpp"
 #include "model_system.hpp"
 #include "run_integration.hpp"
+#include "sensitivities.hpp"
 
 namespace nldyn::python {
 
@@ -62,6 +63,8 @@ class AnyModel {
   /// The discrete-time model of the fixed-step `method` with step h (discrete_map.hpp).
   virtual std::unique_ptr<DiscreteMap> discretize(const std::string& method, double h,
                                                   int substeps) const = 0;
+  /// A run with its forward sensitivities (sensitivities.hpp).
+  virtual SensitivityRun sensitivities(const SensitivityRequest& request) const = 0;
 };
 
 template <class Model>
@@ -90,6 +93,9 @@ class BoundModel final : public AnyModel {
   std::unique_ptr<DiscreteMap> discretize(const std::string& method, double h,
                                           int substeps) const override {
     return discretize_holder(holder_, method, h, substeps);
+  }
+  SensitivityRun sensitivities(const SensitivityRequest& request) const override {
+    return sensitivities_holder(holder_, request);
   }
 
  private:

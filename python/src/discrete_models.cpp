@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The discretised models of the bound model types: the erased maps for the methods with an
 // analytic step tangent, and StormerVerlet and SymplecticEuler on the concrete model, whose
-// tangent is autodiff through the stepper (the model on an autodiff scalar).
+// tangent is autodiff through the stepper (the model on an autodiff scalar); and their
+// forward sensitivities, on the erased model.
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -13,6 +14,7 @@
 #include "nldyn/models/cart_pole_reduced.hpp"
 #include "nldyn/models/duffing.hpp"
 #include "nldyn/models/pendulum.hpp"
+#include "sensitivities.hpp"
 
 namespace nldyn::python {
 
@@ -57,9 +59,32 @@ std::unique_ptr<DiscreteMap> discretize_holder(const Holder& holder, const std::
   }
 }
 
+template <class Holder>
+SensitivityRun sensitivities_holder(const Holder& holder, const SensitivityRequest& request) {
+  if constexpr (std::is_same_v<Holder, StickSlipMassSpringHolder>) {
+    (void)holder;
+    (void)request;
+    throw std::invalid_argument(
+        "nldyn.integrate_sensitivities: a StickSlipMassSpring switches between stick and slip, "
+        "so its flow is not differentiable; use a SmoothMassSpring (e.g. with "
+        "RegularizedFriction)");
+  } else {
+    return with_model(holder, [&](const auto& model) {
+      using Model = std::decay_t<decltype(model)>;
+      auto erased = std::make_shared<const ModelInterfaceOf<Model>>(model);
+      if constexpr (Model::state_dim == 2) {
+        return run_sensitivities_2(std::move(erased), request);
+      } else {
+        return run_sensitivities_4(std::move(erased), request);
+      }
+    });
+  }
+}
+
 #define NLDYN_PYTHON_DISCRETIZE_HOLDER(Holder)                     \
   template std::unique_ptr<DiscreteMap> discretize_holder<Holder>( \
-      const Holder&, const std::string&, double, int);
+      const Holder&, const std::string&, double, int);             \
+  template SensitivityRun sensitivities_holder<Holder>(const Holder&, const SensitivityRequest&);
 NLDYN_PYTHON_DISCRETIZE_HOLDER(Pendulum<>)
 NLDYN_PYTHON_DISCRETIZE_HOLDER(Duffing<>)
 NLDYN_PYTHON_DISCRETIZE_HOLDER(CartPole<>)

@@ -223,6 +223,91 @@ RunResult integrate(const std::string& method, const py::object& system, const E
   return run_integration_dynamic(python_system, a.request);
 }
 
+const char* const kIntegrateSensitivitiesDoc =
+    R"doc(Integrate a model under a constant input with its forward sensitivities.
+
+method: an explicit adaptive Runge-Kutta method ("DormandPrince54", "Tsitouras54",
+    "DormandPrince853", "Verner76", "Verner98", "BogackiShampine32").
+model: a smooth nldyn model; x0, t_span, dt, rtol, atol, t_eval, max_step, max_steps as for
+    integrate; u: the constant input (float or array; default zero).
+parameters: also S_p = dx/dp for the model's parameter_vector().
+error_control: put the sensitivities' error in the step's error test (CVODES's errconS);
+    off, the steps are those of the same run without sensitivities.
+
+Returns a SensitivityResult: the run (status, t, x, times, states, statistics) with
+S_x = dx(t)/dx0, S_u = dx(t)/du (and S_p) at t and, stacked one per sample,
+sample_S_x, sample_S_u (sample_S_p) at the t_eval times. They are the derivatives of the
+discrete solution on the accepted steps (internal differentiation through the stages).)doc";
+
+SensitivityRun integrate_sensitivities(
+    const std::string& method, const AnyModel& model, const Eigen::VectorXd& x0,
+    const std::pair<double, double>& t_span, const py::object& dt, const py::object& rtol,
+    const py::object& atol, const py::object& t_eval, const py::object& u,
+    const py::object& max_step, const py::object& max_steps, bool parameters, bool error_control) {
+  if (py::isinstance<CosineSignal<double>>(u)) {
+    throw std::invalid_argument(
+        "nldyn.integrate_sensitivities: u must be a constant input (float or array)");
+  }
+  const Arguments a = arguments(method, x0, t_span, dt, rtol, atol, t_eval, u, py::none(),
+                                py::none(), py::none(), py::tuple(), max_step, max_steps, false);
+  SensitivityRequest request{a.request, a.input.value, parameters, error_control};
+  py::gil_scoped_release release;
+  return model.sensitivities(request);
+}
+
+// Samples of k n x m matrices as one (k, n, m) array.
+py::array_t<double> stacked(const std::vector<Eigen::MatrixXd>& matrices, Eigen::Index rows,
+                            Eigen::Index cols) {
+  py::array_t<double> out({static_cast<py::ssize_t>(matrices.size()),
+                           static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)});
+  auto view = out.mutable_unchecked<3>();
+  for (std::size_t k = 0; k < matrices.size(); ++k) {
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      for (Eigen::Index j = 0; j < cols; ++j) {
+        view(static_cast<py::ssize_t>(k), i, j) = matrices[k](i, j);
+      }
+    }
+  }
+  return out;
+}
+
+void bind_sensitivity_result(py::module_& m) {
+  using R = SensitivityRun;
+  py::class_<R>(m, "SensitivityResult",
+                "What integrate_sensitivities returns: the run and its sensitivities.")
+      .def_property_readonly("status", [](const R& r) { return r.result.status; })
+      .def_property_readonly("ok", [](const R& r) { return r.result.ok(); })
+      .def_property_readonly("t", [](const R& r) { return r.result.t; })
+      .def_property_readonly("x", [](const R& r) { return r.result.x; })
+      .def_property_readonly("times", [](const R& r) { return r.result.times; })
+      .def_property_readonly("states", [](const R& r) { return r.result.states; })
+      .def_property_readonly("statistics", [](const R& r) { return r.result.statistics; })
+      .def_readonly("S_x", &R::S_x, "dx(t)/dx0 at t.")
+      .def_readonly("S_u", &R::S_u, "dx(t)/du at t.")
+      .def_property_readonly(
+          "S_p",
+          [](const R& r) -> py::object {
+            if (r.S_p.size() == 0) return py::none();
+            return py::cast(r.S_p);
+          },
+          "dx(t)/dp at t (None unless parameters=True).")
+      .def_property_readonly(
+          "sample_S_x",
+          [](const R& r) { return stacked(r.sample_S_x, r.S_x.rows(), r.S_x.cols()); },
+          "dx/dx0 at each t_eval time, shape (samples, n, n).")
+      .def_property_readonly(
+          "sample_S_u",
+          [](const R& r) { return stacked(r.sample_S_u, r.S_u.rows(), r.S_u.cols()); },
+          "dx/du at each t_eval time, shape (samples, n, m).")
+      .def_property_readonly(
+          "sample_S_p",
+          [](const R& r) -> py::object {
+            if (r.S_p.size() == 0) return py::none();
+            return stacked(r.sample_S_p, r.S_p.rows(), r.S_p.cols());
+          },
+          "dx/dp at each t_eval time, shape (samples, n, p) (None unless parameters=True).");
+}
+
 void bind_results(py::module_& m) {
   py::enum_<IntegrationStatus>(m, "IntegrationStatus", "How an integration ended.")
       .value("success", IntegrationStatus::success)
@@ -365,6 +450,13 @@ PYBIND11_MODULE(_nldyn, m) {
         py::arg("feedback_gain") = py::none(), py::arg("jacobian") = py::none(),
         py::arg("events") = py::tuple(), py::arg("max_step") = py::none(),
         py::arg("max_steps") = py::none(), py::arg("record_steps") = false, kIntegrateDoc);
+  bind_sensitivity_result(m);
+  m.def("integrate_sensitivities", &integrate_sensitivities, py::arg("method"), py::arg("model"),
+        py::arg("x0"), py::arg("t_span"), py::kw_only(), py::arg("dt") = py::none(),
+        py::arg("rtol") = py::none(), py::arg("atol") = py::none(), py::arg("t_eval") = py::none(),
+        py::arg("u") = py::none(), py::arg("max_step") = py::none(),
+        py::arg("max_steps") = py::none(), py::arg("parameters") = false,
+        py::arg("error_control") = false, kIntegrateSensitivitiesDoc);
   m.def(
       "integrate_switched",
       [](const std::string& method, const BoundModel<StickSlipMassSpringHolder>& model,

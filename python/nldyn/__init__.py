@@ -41,6 +41,7 @@ from ._nldyn import (  # noqa: F401
 )
 
 if hasattr(_nldyn, "PendulumVectorEnv"):  # the batch layer (xsimd) was found at build time
+    from ._nldyn import BatchSystems  # noqa: F401
     from .vector_env import (  # noqa: F401
         Bounds, CartPoleVectorEnv, PendulumVectorEnv, register_with_gymnasium)
     register_with_gymnasium()

@@ -3,6 +3,33 @@ from typing import Any, Callable, Iterable, List, Optional, Tuple, overload
 
 import numpy
 
+class BatchSystems():
+    """N systems of one model class (Pendulum, Duffing, CartPole, CartPoleReduced), each with
+its own parameters, stepped at once in SIMD lanes with their inputs held.
+
+BatchSystems(model, num_systems=N, method=...) repeats one model; BatchSystems([m0, m1,
+...], method=...) takes one model per system. method: an explicit fixed-step method or
+SemiImplicitEuler. `states` (state_dim, N), `inputs` (input_dim, N) and `status` (N,)
+are writable numpy views of the C++ storage: write them in place, step, read them."""
+    def __init__(self: BatchSystems, models: object, num_systems: object = None, method: str = 'RungeKutta4') -> None: ...
+    def step(self: BatchSystems, dt: float, steps: int = 1) -> int:
+        """Advances every system whose status is 0 (ok) by `steps` steps of dt; a step that
+would give a non-finite state leaves the system at its last finite state with status
+1. Returns the number of systems that failed in this call. Raises ValueError unless
+dt is finite and > 0 and steps >= 1."""
+    @property
+    def states(self) -> numpy.ndarray: ...
+    @property
+    def inputs(self) -> numpy.ndarray: ...
+    @property
+    def status(self) -> numpy.ndarray: ...
+    @property
+    def num_systems(self) -> int: ...
+    @property
+    def state_dim(self) -> int: ...
+    @property
+    def method(self) -> str: ...
+
 class CartPole(Model):
     """The inverted pendulum on a cart, Khalil (A.41)-(A.44).
 

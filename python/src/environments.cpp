@@ -12,6 +12,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include "batch_systems.hpp"
 #include "bindings.hpp"
 #include "nldyn/rl/cart_pole_env.hpp"
 #include "nldyn/rl/pendulum_env.hpp"
@@ -329,6 +330,7 @@ void bind_environments(py::module_& m) {
       "max_episode_steps (500); tau = 0.02. kinematics 'euler' (gym's default), 'semi-implicit\n"
       "euler' or 'rk4'. Reset uniform in [-0.05, 0.05)^4. Arrays are float64.",
       "euler", rl::CartPoleEnv::default_max_episode_steps);
+  bind_batch_systems(m);
 }
 
 }  // namespace nldyn::python

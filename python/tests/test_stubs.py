@@ -11,12 +11,38 @@ import nldyn
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
+# The classes a build without the batch layer (xsimd) does not have.
+BATCH_LAYER = ("BatchSystems", "CartPoleVectorEnv", "PendulumVectorEnv")
+
+
+def without_top_level(text, names):
+    """The stub text without the lines of the top-level classes `names` and the blank line
+    that follows each."""
+    lines = text.splitlines(keepends=True)
+    drop = set()
+    for node in ast.parse(text).body:
+        if isinstance(node, ast.ClassDef) and node.name in names:
+            drop.update(range(node.lineno - 1, node.end_lineno + 1))  # + the separating line
+    return "".join(line for i, line in enumerate(lines) if i not in drop)
+
+
 def test_committed_stubs_are_what_the_generator_writes_for_this_build():
     generated = subprocess.run(
         [sys.executable, str(ROOT / "tools" / "generate_stubs.py")], check=True,
         capture_output=True, text=True).stdout
     committed = (ROOT / "nldyn" / "_nldyn.pyi").read_text()
+    missing = [name for name in BATCH_LAYER if not hasattr(nldyn._nldyn, name)]
+    committed = without_top_level(committed, missing)
     assert generated == committed, "regenerate: python/tools/generate_stubs.py > _nldyn.pyi"
+
+
+def test_stubs_without_the_batch_layer_drop_exactly_its_classes():
+    committed = (ROOT / "nldyn" / "_nldyn.pyi").read_text()
+    reduced = without_top_level(committed, BATCH_LAYER)
+    tree = ast.parse(reduced)
+    names = {node.name for node in tree.body if isinstance(node, ast.ClassDef)}
+    full = {node.name for node in ast.parse(committed).body if isinstance(node, ast.ClassDef)}
+    assert full - names == set(BATCH_LAYER)
 
 
 def test_stubs_name_every_public_class_and_function():

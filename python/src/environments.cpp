@@ -168,7 +168,7 @@ class VectorEnv {
     const auto dim = static_cast<py::ssize_t>(x.dim);
     py::array view(
         py::dtype::of<double>(), {dim, n},
-        {static_cast<py::ssize_t>(n * sizeof(double)), static_cast<py::ssize_t>(sizeof(double))},
+        {n * static_cast<py::ssize_t>(sizeof(double)), static_cast<py::ssize_t>(sizeof(double))},
         x.component(0), self);
     read_only(view);
     return view;

@@ -3,6 +3,33 @@ from typing import Any, Callable, Iterable, List, Optional, Tuple, overload
 
 import numpy
 
+class BatchSystems():
+    """N systems of one model class (Pendulum, Duffing, CartPole, CartPoleReduced), each with
+its own parameters, stepped at once in SIMD lanes with their inputs held.
+
+BatchSystems(model, num_systems=N, method=...) repeats one model; BatchSystems([m0, m1,
+...], method=...) takes one model per system. method: an explicit fixed-step method or
+SemiImplicitEuler. `states` (state_dim, N), `inputs` (input_dim, N) and `status` (N,)
+are writable numpy views of the C++ storage: write them in place, step, read them."""
+    def __init__(self: BatchSystems, models: object, num_systems: object = None, method: str = 'RungeKutta4') -> None: ...
+    def step(self: BatchSystems, dt: float, steps: int = 1) -> int:
+        """Advances every system whose status is 0 (ok) by `steps` steps of dt; a step that
+would give a non-finite state leaves the system at its last finite state with status
+1. Returns the number of systems that failed in this call. Raises ValueError unless
+dt is finite and > 0 and steps >= 1."""
+    @property
+    def states(self) -> numpy.ndarray: ...
+    @property
+    def inputs(self) -> numpy.ndarray: ...
+    @property
+    def status(self) -> numpy.ndarray: ...
+    @property
+    def num_systems(self) -> int: ...
+    @property
+    def state_dim(self) -> int: ...
+    @property
+    def method(self) -> str: ...
+
 class CartPole(Model):
     """The inverted pendulum on a cart, Khalil (A.41)-(A.44).
 
@@ -75,6 +102,33 @@ class CartPoleReduced(Model):
     def jacobian_p(self: CartPoleReduced, x: numpy.ndarray, u: object = None) -> numpy.ndarray:
         """df/dp at (x, u), p = parameter_vector()."""
 
+class CartPoleVectorEnv():
+    """num_envs cart-poles with gymnasium CartPole-v1's semantics (nldyn::rl::CartPoleEnv).
+
+Observation (y, y', theta, theta'); action 0 pushes left (-10 N), 1 right (+10 N);
+reward 1 per step; terminated when |y| > 2.4 or |theta| > 12 degrees; truncated after
+max_episode_steps (500); tau = 0.02. kinematics 'euler' (gym's default), 'semi-implicit
+euler' or 'rk4'. Reset uniform in [-0.05, 0.05)^4. Arrays are float64."""
+    def __init__(self: CartPoleVectorEnv, num_envs: int, *, seed: object = None, kinematics: str = 'euler', autoreset_mode: str = 'next_step', max_episode_steps: int = 500, copy: bool = True) -> None: ...
+    def reset(self: CartPoleVectorEnv, *, seed: object = None, options: object = None) -> tuple:
+        """(obs, info): every sub-environment reset; sub-environment i draws from the stream
+(seed, i), so a seed reproduces the episode starts exactly (None: a fresh seed)."""
+    def step(self: object, actions: object) -> tuple:
+        """(obs, reward, terminated, truncated, info) after one step of every sub-environment,
+with the autoreset of `autoreset_mode`. Bad actions raise ValueError."""
+    @property
+    def num_envs(self) -> int: ...
+    @property
+    def states(self) -> numpy.ndarray: ...
+    @property
+    def kinematics(self) -> str: ...
+    @property
+    def autoreset_mode(self) -> str: ...
+    @property
+    def max_episode_steps(self) -> int: ...
+    @property
+    def copy(self) -> bool: ...
+
 class CosineSignal():
     """u(t) = amplitude cos(frequency t + phase), evaluated in C++."""
     def __init__(self: CosineSignal, amplitude: float = 1.0, frequency: float = 1.0, phase: float = 0.0) -> None: ...
@@ -93,6 +147,40 @@ class CoulombFriction():
 class CoulombViscousFriction():
     """F_f = mu_k N sign(v) + c v (dry)."""
     def __init__(self: CoulombViscousFriction, kinetic_coefficient: float, viscous_coefficient: float = 0.0) -> None: ...
+
+class DiscretizedModel():
+    """The discrete-time model x+ = Phi_h(x, u) of a model under a fixed-step method, with
+the input held over the step (zero-order hold), and the exact Jacobians of that map.
+
+DiscretizedModel(method, model, h, substeps=1): method is a fixed-step method's C++ name
+("RungeKutta4", "Heun", "BackwardEuler", "SemiImplicitEuler", "StormerVerlet", ...); a step
+of h is taken as `substeps` method steps of h / substeps. The Jacobians A = dx+/dx,
+B = dx+/du (and P = dx+/dp for the model's parameter_vector()) are the derivatives of the
+numerical map itself (internal differentiation through the method's stages with the model's
+analytic Jacobians), not of the exact flow and not finite differences. The implicit
+methods solve each step's equations to rounding. Raises ValueError for an unknown or adaptive
+method, h not finite and > 0, substeps < 1, or a StickSlipMassSpring (not a smooth map)."""
+    def __init__(self: DiscretizedModel, method: str, model: Model, h: float, substeps: int = 1) -> None: ...
+    def step(self: DiscretizedModel, x: numpy.ndarray, u: object = None) -> tuple:
+        """(x+, status): one step from x with u held (None: zero). A refused step (a non-finite
+result, the model's domain left, an implicit step's equations not solved) returns x
+with its status."""
+    def step_and_jacobians(self: DiscretizedModel, x: numpy.ndarray, u: object = None, parameters: bool = False) -> tuple:
+        """(x+, A, B, status), or (x+, A, B, P, status) with parameters=True: the step and
+A = dx+/dx, B = dx+/du, P = dx+/dp (p = the model's parameter_vector()). A refused
+step returns x, A = I, B = 0 (P = 0) with its status."""
+    @property
+    def method(self) -> str: ...
+    @property
+    def h(self) -> float: ...
+    @property
+    def substeps(self) -> int: ...
+    @property
+    def state_dim(self) -> int: ...
+    @property
+    def input_dim(self) -> int: ...
+    @property
+    def parameter_dim(self) -> int: ...
 
 class Duffing(Model):
     """Duffing's oscillator, Khalil (A.5): m y'' + c y' + k y + k a^2 y^3 = u.
@@ -145,14 +233,16 @@ class Equilibrium():
     def name(self) -> str: ...
 
 class Event():
-    """A zero crossing of g(t, x) to locate: its direction, and after how many occurrences it stops the run (0: never)."""
-    def __init__(self: Event, g: object, direction: EventDirection = ..., stop_after: int = 0) -> None: ...
+    """A zero crossing of g(t, x) to locate: its direction, after how many occurrences it stops the run (0: never), and reset(t, x), which returns the state the run continues from at each crossing (None: stop there), as for a bouncing ball's impact law."""
+    def __init__(self: Event, g: object, direction: EventDirection = ..., stop_after: int = 0, reset: object = None) -> None: ...
     @property
     def g(self) -> object: ...
     @property
     def direction(self) -> EventDirection: ...
     @property
     def stop_after(self) -> int: ...
+    @property
+    def reset(self) -> object: ...
 
 class EventDirection():
     """Which zero crossings of g count.
@@ -385,9 +475,67 @@ Raises ValueError unless a > 0, b >= 0 and c is finite."""
     @property
     def c(self) -> float: ...
 
+class PendulumVectorEnv():
+    """num_envs pendulums with gymnasium Pendulum-v1's semantics (nldyn::rl::PendulumEnv).
+
+Observation (cos th, sin th, thdot), th from the upright; action the torque, clipped to
+[-2, 2]; reward -(angle_normalize(th)^2 + 0.1 thdot^2 + 0.001 u^2) on the state before
+the step; never terminated; truncated after max_episode_steps (200). dt = 0.05, g = 10,
+m = l = 1; kinematics 'euler' is gym's update (speed clipped to [-8, 8] before the angle
+step), 'rk4' classic Runge-Kutta 4 of the continuous model, then the speed clipped.
+Reset uniform in [-pi, pi) x [-1, 1). Arrays are float64."""
+    def __init__(self: PendulumVectorEnv, num_envs: int, *, seed: object = None, kinematics: str = 'euler', autoreset_mode: str = 'next_step', max_episode_steps: int = 200, copy: bool = True) -> None: ...
+    def reset(self: PendulumVectorEnv, *, seed: object = None, options: object = None) -> tuple:
+        """(obs, info): every sub-environment reset; sub-environment i draws from the stream
+(seed, i), so a seed reproduces the episode starts exactly (None: a fresh seed)."""
+    def step(self: object, actions: object) -> tuple:
+        """(obs, reward, terminated, truncated, info) after one step of every sub-environment,
+with the autoreset of `autoreset_mode`. Bad actions raise ValueError."""
+    @property
+    def num_envs(self) -> int: ...
+    @property
+    def states(self) -> numpy.ndarray: ...
+    @property
+    def kinematics(self) -> str: ...
+    @property
+    def autoreset_mode(self) -> str: ...
+    @property
+    def max_episode_steps(self) -> int: ...
+    @property
+    def copy(self) -> bool: ...
+
 class RegularizedFriction():
     """A dry law with sign(v) smoothed to tanh(v / width): a smooth friction law."""
     def __init__(self: RegularizedFriction, law: object, width: float) -> None: ...
+
+class SensitivityResult():
+    """What integrate_sensitivities returns: the run and its sensitivities."""
+    @property
+    def status(self) -> IntegrationStatus: ...
+    @property
+    def ok(self) -> bool: ...
+    @property
+    def t(self) -> float: ...
+    @property
+    def x(self) -> numpy.ndarray: ...
+    @property
+    def times(self) -> numpy.ndarray: ...
+    @property
+    def states(self) -> numpy.ndarray: ...
+    @property
+    def statistics(self) -> IntegrationStatistics: ...
+    @property
+    def S_x(self) -> numpy.ndarray: ...
+    @property
+    def S_u(self) -> numpy.ndarray: ...
+    @property
+    def S_p(self) -> object: ...
+    @property
+    def sample_S_x(self) -> numpy.ndarray: ...
+    @property
+    def sample_S_u(self) -> numpy.ndarray: ...
+    @property
+    def sample_S_p(self) -> object: ...
 
 class SmoothMassSpring(Model):
     """The mass-spring m y'' + F_f(y') + g(y) = F (Khalil A.2) with a smooth friction law.
@@ -496,6 +644,11 @@ class SwitchedIntegrationResult():
     @property
     def switches(self) -> List[ModeSwitch]: ...
 
+def exact_discretization(A: numpy.ndarray, B: numpy.ndarray, h: float) -> tuple:
+    """(A_d, B_d) = (exp(A h), int_0^h exp(A s) ds B): the exact zero-order-hold
+discretisation of x' = A x + B u, from one exponential of [[A, B], [0, 0]] h (Van Loan
+1978). A is n x n (n <= 6), B n x m (m <= 3; a 1-d B is one column). Raises ValueError
+for h not finite and > 0, non-finite entries or wrong shapes."""
 def integrate(method: str, system: object, x0: numpy.ndarray, t_span: Tuple[float, float], *, dt: object = None, rtol: object = None, atol: object = None, t_eval: object = None, u: object = None, signal: object = None, feedback: object = None, feedback_gain: object = None, jacobian: object = None, events: Iterable = (), max_step: object = None, max_steps: object = None, record_steps: bool = False) -> IntegrationResult:
     """Integrate a model or a Python right-hand side from t_span[0] to t_span[1].
 
@@ -511,12 +664,29 @@ u: a constant input (float or array) or nldyn.CosineSignal(A, w, phase) (no Pyth
 signal: u(t) as a Python callable; feedback: u(t, x) as a Python callable, with
     feedback_gain du/dx(t, x) for an exact closed-loop Jacobian.
 events: up to 4 nldyn.Event objects or callables g(t, x) (SciPy's `terminal` and
-    `direction` attributes are honoured).
+    `direction` attributes are honoured). An Event with reset(t, x) -> new state restarts
+    the run from the state it returns (nldyn.reset_event); with one in the run, every
+    located event ends its step there.
 max_step, max_steps: limits of the adaptive step and of the number of steps.
 record_steps: record every accepted step in result.times / result.states.
 
 Returns an IntegrationResult; a numerical failure is a status (result.ok is False) with
 the last good point in result.t, result.x. Bad arguments raise ValueError."""
+def integrate_sensitivities(method: str, model: Model, x0: numpy.ndarray, t_span: Tuple[float, float], *, dt: object = None, rtol: object = None, atol: object = None, t_eval: object = None, u: object = None, max_step: object = None, max_steps: object = None, parameters: bool = False, error_control: bool = False) -> SensitivityResult:
+    """Integrate a model under a constant input with its forward sensitivities.
+
+method: an explicit adaptive Runge-Kutta method ("DormandPrince54", "Tsitouras54",
+    "DormandPrince853", "Verner76", "Verner98", "BogackiShampine32").
+model: a smooth nldyn model; x0, t_span, dt, rtol, atol, t_eval, max_step, max_steps as for
+    integrate; u: the constant input (float or array; default zero).
+parameters: also S_p = dx/dp for the model's parameter_vector().
+error_control: put the sensitivities' error in the step's error test (CVODES's errconS);
+    off, the steps are those of the same run without sensitivities.
+
+Returns a SensitivityResult: the run (status, t, x, times, states, statistics) with
+S_x = dx(t)/dx0, S_u = dx(t)/du (and S_p) at t and, stacked one per sample,
+sample_S_x, sample_S_u (sample_S_p) at the t_eval times. They are the derivatives of the
+discrete solution on the accepted steps (internal differentiation through the stages)."""
 def integrate_switched(method: str, model: StickSlipMassSpring, x0: numpy.ndarray, t_span: Tuple[float, float], *, dt: object = None, rtol: object = None, atol: object = None, t_eval: object = None, u: object = None, signal: object = None, max_step: object = None, max_steps: object = None, record_steps: bool = False) -> SwitchedIntegrationResult:
     """Integrate a StickSlipMassSpring exactly as a hybrid system (stick, slip, break away):
 one smooth run per mode, switches located as events. Arguments as for integrate."""

@@ -4,8 +4,9 @@
 //   CartPole (default parameters), x0 = (2.5, 0, 0, 0), u = 1.0;
 // and every state and input direction: the n x (n + 1) matrix S = [dx/dx0 | dx/du] at t = 10.
 //
-// nldyn: integrate_sensitivities with DormandPrince54, DormandPrince853 and Verner76, the
-// sensitivities' error in the step's error test off and on, rtol = atol = 1e-6, 1e-8, 1e-10.
+// nldyn: integrate_sensitivities with DormandPrince54, DormandPrince853, Verner76, Rodas4 and
+// RadauIIA5, the sensitivities' error in the step's error test off and on, rtol = atol = 1e-6,
+// 1e-8, 1e-10.
 //
 // CVODES (SUNDIALS 6): Adams with the fixed-point nonlinear solver (no Anderson
 // acceleration), and BDF with Newton, the dense linear solver and the model's Jacobian; the
@@ -452,6 +453,12 @@ void register_problem() {
       add_case({problem, true, "DP853" + errcon, tolerance},
                BM_nldyn<Problem, nldyn::DormandPrince853>, tolerance, error_control);
       add_case({problem, true, "Verner76" + errcon, tolerance}, BM_nldyn<Problem, nldyn::Verner76>,
+               tolerance, error_control);
+      // The stiff methods' sensitivities (dual-number Rosenbrock step, Radau's
+      // implicit-function theorem), beside CVODES's BDF/Newton.
+      add_case({problem, true, "Rodas4" + errcon, tolerance}, BM_nldyn<Problem, nldyn::Rodas4>,
+               tolerance, error_control);
+      add_case({problem, true, "Radau5" + errcon, tolerance}, BM_nldyn<Problem, nldyn::RadauIIA5>,
                tolerance, error_control);
     }
   }

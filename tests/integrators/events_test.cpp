@@ -173,6 +173,62 @@ TEMPLATE_TEST_CASE("Events: a bouncing ball bounces at the closed-form times",
   }
 }
 
+namespace {
+// The bouncing ball in a box of height 3 (its domain -1 <= y <= 3, so that a step may cross
+// the floor at y = 0 before the event puts the ball back): a reset can throw it out.
+struct BoxedBall {
+  Vector2 operator()(double, const Vector2& x) const { return Vector2(x(1), -9.81); }
+  bool in_domain(const Vector2& x) const { return x(0) >= -1.0 && x(0) <= 3.0; }
+};
+}  // namespace
+
+TEMPLATE_TEST_CASE("Events: a reset that leaves the domain ends the run at the event",
+                   "[integrators][events][domain]", nldyn::DormandPrince54, nldyn::RungeKutta4,
+                   nldyn::Rodas4) {
+  // From y = 2 at rest the ball lands at t = sqrt(4 / 9.81); the reset puts it at y = 5,
+  // outside the box: the run ends there with domain_left and the state before the reset.
+  auto out_of_the_box =
+      nldyn::reset_event([](double, const Vector2& x) { return x(0); },
+                         nldyn::EventDirection::falling, [](double, Vector2& x) { x(0) = 5.0; });
+  auto options = tolerance(1e-12);
+  options.record_steps = true;
+  if constexpr (!nldyn::is_adaptive_v<TestType>) options.dt = 0.01;
+  const auto result = nldyn::integrate(TestType{}, BoxedBall{}, Vector2(2.0, 0.0), 0.0, 5.0,
+                                       options, nldyn::events(out_of_the_box));
+  const double landing = std::sqrt(4 / 9.81);
+  CHECK(result.status == nldyn::IntegrationStatus::domain_left);
+  CHECK_THAT(result.t, WithinAbs(landing, 1e-9));
+  CHECK_THAT(result.failure_time, WithinAbs(landing, 1e-9));
+  CHECK_THAT(result.x(0), WithinAbs(0.0, 1e-9));              // on the floor, not at y = 5
+  CHECK_THAT(result.x(1), WithinRel(-9.81 * landing, 1e-9));  // falling, before the reset
+  REQUIRE(result.events.size() == 1);
+  CHECK(result.trajectory.states.back() == result.x);
+  // Resets that stay inside go on: the same ball bounced back up to y = 1.
+  auto inside = nldyn::reset_event([](double, const Vector2& x) { return x(0); },
+                                   nldyn::EventDirection::falling,
+                                   [](double, Vector2& x) { x = Vector2(1.0, 0.0); });
+  const auto bounded = nldyn::integrate(TestType{}, BoxedBall{}, Vector2(2.0, 0.0), 0.0, 2.0,
+                                        options, nldyn::events(inside));
+  CHECK(bounded.ok());
+  CHECK(bounded.events.size() >= 2);
+}
+
+TEST_CASE("Events: a reset at the final time that leaves the domain keeps the state before it",
+          "[integrators][events][domain]") {
+  // g = t - 1 reaches zero exactly at t1 = 1: the event occurs at the end of the run, and its
+  // reset would leave the box.
+  auto at_one =
+      nldyn::reset_event([](double t, const Vector2&) { return t - 1.0; },
+                         nldyn::EventDirection::rising, [](double, Vector2& x) { x(0) = 5.0; });
+  // Thrown up from y = 0.5 at 4.905 m/s: back at y = 0.5 at t = 1, never above 1.8.
+  const auto result = nldyn::integrate(nldyn::DormandPrince54{}, BoxedBall{}, Vector2(0.5, 4.905),
+                                       0.0, 1.0, tolerance(1e-12), nldyn::events(at_one));
+  REQUIRE(result.events.size() == 1);
+  CHECK(result.status == nldyn::IntegrationStatus::domain_left);
+  CHECK(result.failure_time == 1.0);
+  CHECK_THAT(result.x(0), WithinRel(0.5, 1e-9));  // the flight's end, not y = 5
+}
+
 TEST_CASE("Events: g exactly zero at the start is not an event", "[integrators][events]") {
   // x1 = sin t starts at 0: the first crossing is at pi, not at 0.
   const auto result =

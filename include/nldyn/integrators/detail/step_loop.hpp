@@ -115,6 +115,8 @@ IntegrationResult<State> step_loop_with(Stepper& stepper, System& system, const 
       result.status = status;
       result.failure_time = when;
     };
+    // Where an event's reset may continue from.
+    auto in_domain = [&](const State& state) { return inside_domain(system, state); };
 
     while (t != t1) {
       Scalar t_new;
@@ -201,7 +203,7 @@ IntegrationResult<State> step_loop_with(Stepper& stepper, System& system, const 
                                       work);
         };
         const StepEnd end = complete_step(result, options, output_times, events, observer, t, t_new,
-                                          x_new, state_at);
+                                          x_new, state_at, in_domain);
         t = result.t;
         copy_state(x, result.x);
         if (end == StepEnd::finished) return finish(result.status, result.failure_time);
@@ -217,7 +219,7 @@ IntegrationResult<State> step_loop_with(Stepper& stepper, System& system, const 
       stepper.accept_step();
     }
     finish(IntegrationStatus::success, t);
-    finish_events(result, events);
+    finish_events(result, events, in_domain);
   };
 
   if constexpr (!has_events && std::is_same_v<std::remove_cv_t<Observer>, NoObserver>) {

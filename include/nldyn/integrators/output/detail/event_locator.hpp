@@ -65,7 +65,8 @@ struct EventOutcome {
   enum class Kind { none, stop, reset, non_finite, non_finite_crossing };
   Kind kind = Kind::none;
   typename State::Scalar t{};
-  State x;  ///< the state to continue from (after the reset) or to stop at
+  State x;       ///< the state to continue from (after the reset) or to stop at
+  State before;  ///< after a reset: the state at the event before it
 };
 
 template <class EventSetType, class State>
@@ -230,6 +231,7 @@ class EventLocator {
       return true;
     }
     if constexpr (std::decay_t<decltype(event)>::resets) {
+      outcome.before = x;
       using Result = decltype(event.callback(t, outcome.x));
       bool keep_going = true;
       if constexpr (std::is_same_v<Result, void>) {

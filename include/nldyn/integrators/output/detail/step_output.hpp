@@ -130,14 +130,16 @@ StepEnd non_finite_sample(IntegrationResult<State>& result,
 
 /// Everything after a step (t, x) -> (t_new, x_new) has been accepted, shared by every
 /// driver: locate events on the dense output `state_at`, record t_eval samples up to the
-/// step's end (or the event that ends it), record the step, and notify the observer.
-template <class State, class Events, class Observer, class StateAt>
+/// step's end (or the event that ends it), record the step, and notify the observer. A reset
+/// whose state `in_domain` refuses ends the run at the event with `domain_left` and the
+/// state before the reset, as a non-finite reset ends it with `non_finite_state`.
+template <class State, class Events, class Observer, class StateAt, class InDomain>
 StepEnd complete_step(IntegrationResult<State>& result,
                       const IntegrateOptions<typename State::Scalar>& options,
                       OutputTimes<typename State::Scalar>& output_times,
                       EventLocator<Events, State>& events, Observer& observer,
                       const typename State::Scalar& t, const typename State::Scalar& t_new,
-                      const State& x_new, const StateAt& state_at) {
+                      const State& x_new, const StateAt& state_at, const InDomain& in_domain) {
   using Outcome = EventOutcome<State>;
   if constexpr (Events::size > 0) {
     const std::size_t events_before = result.events.size();
@@ -159,6 +161,13 @@ StepEnd complete_step(IntegrationResult<State>& result,
         return non_finite_sample(result, output_times);
       }
       result.t = outcome.t;
+      if (outcome.kind == Outcome::Kind::reset && !in_domain(outcome.x)) {
+        result.x = outcome.before;
+        if (options.record_steps) result.trajectory.push_back(outcome.t, outcome.before);
+        result.status = IntegrationStatus::domain_left;
+        result.failure_time = outcome.t;
+        return StepEnd::finished;
+      }
       result.x = outcome.x;
       if (options.record_steps) result.trajectory.push_back(outcome.t, outcome.x);
       if (outcome.kind == Outcome::Kind::stop || outcome.kind == Outcome::Kind::non_finite) {
@@ -192,9 +201,11 @@ StepEnd complete_step(IntegrationResult<State>& result,
 }
 
 /// At t1: events still pending at zero occur now (a terminal one sets the status, a reset
-/// one changes the final state).
-template <class State, class Events>
-void finish_events(IntegrationResult<State>& result, EventLocator<Events, State>& events) {
+/// one changes the final state, unless it leaves `in_domain`: then the status is
+/// `domain_left` and the state the one before the reset).
+template <class State, class Events, class InDomain>
+void finish_events(IntegrationResult<State>& result, EventLocator<Events, State>& events,
+                   const InDomain& in_domain) {
   if constexpr (Events::size > 0) {
     using Outcome = EventOutcome<State>;
     const Outcome outcome = events.finish(result.events);
@@ -203,10 +214,18 @@ void finish_events(IntegrationResult<State>& result, EventLocator<Events, State>
       result.status = IntegrationStatus::non_finite_state;
       result.failure_time = outcome.t;
     }
-    if (outcome.kind == Outcome::Kind::reset) result.x = outcome.x;
+    if (outcome.kind == Outcome::Kind::reset) {
+      if (in_domain(outcome.x)) {
+        result.x = outcome.x;
+      } else {
+        result.status = IntegrationStatus::domain_left;
+        result.failure_time = outcome.t;
+      }
+    }
   } else {
     (void)result;
     (void)events;
+    (void)in_domain;
   }
 }
 

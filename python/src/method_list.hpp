@@ -13,6 +13,7 @@
 #include "nldyn/integrators/stepper.hpp"
 #include "nldyn/integrators/steppers/explicit_runge_kutta.hpp"
 #include "nldyn/integrators/steppers/implicit_fixed_step.hpp"
+#include "nldyn/integrators/steppers/radau_iia.hpp"
 #include "nldyn/integrators/steppers/rosenbrock.hpp"
 #include "nldyn/integrators/steppers/structure_preserving.hpp"
 #include "nldyn/integrators/steppers/tr_bdf2.hpp"
@@ -26,12 +27,14 @@ inline constexpr bool is_structure_preserving_v =
 
 /// Methods that read dF/dt (Rosenbrock's non-autonomous stages).
 template <class Method>
-inline constexpr bool uses_time_derivative_v = std::is_same_v<Method, Rodas4>;
+inline constexpr bool uses_time_derivative_v =
+    std::is_same_v<Method, Rodas4> || std::is_same_v<Method, Rodas5P>;
 
 /// Methods that read dF/dx.
 template <class Method>
 inline constexpr bool uses_jacobian_v =
     uses_time_derivative_v<Method> || std::is_same_v<Method, TrBdf2> ||
+    std::is_same_v<Method, RadauIIA5> ||
     std::is_same_v<Method, BackwardEuler> || std::is_same_v<Method, ImplicitMidpoint> ||
     std::is_same_v<Method, Trapezoidal>;
 
@@ -51,6 +54,8 @@ inline constexpr bool uses_jacobian_v =
   X(Verner76)                   \
   X(Verner98)                   \
   X(Rodas4)                     \
+  X(Rodas5P)                    \
+  X(RadauIIA5)                  \
   X(TrBdf2)                     \
   X(BackwardEuler)              \
   X(ImplicitMidpoint)           \

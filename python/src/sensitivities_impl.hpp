@@ -63,7 +63,8 @@ SensitivityRun run_sensitivities(std::shared_ptr<const ModelInterface<N>> interf
       request.run.method,
       [&](auto method) -> SensitivityRun {
         using Method = decltype(method);
-        if constexpr (IsExplicitRungeKutta<Method>::value && is_adaptive_v<Method>) {
+        if constexpr ((IsExplicitRungeKutta<Method>::value && is_adaptive_v<Method>) ||
+                      std::is_same_v<Method, RadauIIA5>) {
           const auto& r = request.run;
           if (request.parameters) {
             return to_sensitivity_run(
@@ -78,7 +79,8 @@ SensitivityRun run_sensitivities(std::shared_ptr<const ModelInterface<N>> interf
           throw std::invalid_argument(
               "nldyn.integrate_sensitivities: method '" + request.run.method +
               "' is not an explicit adaptive Runge-Kutta method (BogackiShampine32, "
-              "DormandPrince54, Tsitouras54, DormandPrince853, Verner76, Verner98)");
+              "DormandPrince54, Tsitouras54, DormandPrince853, Verner76, Verner98) or "
+              "RadauIIA5");
         }
       },
       "nldyn.integrate_sensitivities");

@@ -9,9 +9,11 @@ import nldyn
 
 ADAPTIVE_EXPLICIT = ["BogackiShampine32", "DormandPrince54", "Tsitouras54", "DormandPrince853",
                      "Verner76", "Verner98"]
+# Radau IIA's sensitivities come from the implicit-function theorem on its collocation system.
+SENSITIVITY_METHODS = ADAPTIVE_EXPLICIT + ["RadauIIA5"]
 
 
-@pytest.mark.parametrize("method", ADAPTIVE_EXPLICIT)
+@pytest.mark.parametrize("method", SENSITIVITY_METHODS)
 def test_linear_sensitivities_are_the_matrix_exponential_and_its_input_integral(method):
     model = nldyn.SmoothMassSpring(nldyn.LinearSpring(2.0), nldyn.LinearViscousFriction(0.3),
                                    mass=1.5)
@@ -28,7 +30,7 @@ def test_linear_sensitivities_are_the_matrix_exponential_and_its_input_integral(
         S_u = run.sample_S_u[k] if k < 3 else run.S_u
         # Tolerances 1e-11: the sensitivities follow the state's accuracy (the dense output's
         # at samples), ~1e-9 for the low-order pair.
-        tol = 5e-7 if method == "BogackiShampine32" else 1e-8
+        tol = 5e-7 if method in ("BogackiShampine32", "RadauIIA5") else 1e-8
         np.testing.assert_allclose(S_x, E[:2, :2], rtol=0, atol=tol)
         np.testing.assert_allclose(S_u, E[:2, 2:], rtol=0, atol=tol)
 
@@ -62,17 +64,20 @@ def central_flow_difference(model_of, p, x0, u, t1, which, delta=1e-5):
                                            cart_friction=p[4], gravity=p[5]),
      [0.1, 1.0, 0.5, 0.008, 0.3, 9.81], [0.3, -0.2, 0.1, 0.4], [1.5]),
 ], ids=["pendulum", "cart-pole"])
-def test_nonlinear_sensitivities_match_central_differences_of_the_flow(name, model_of, p, x0, u):
+@pytest.mark.parametrize("method, rtol, agreement", [("DormandPrince853", 1e-12, 1e-6),
+                                                     ("RadauIIA5", 1e-11, 2e-5)])
+def test_nonlinear_sensitivities_match_central_differences_of_the_flow(name, model_of, p, x0, u,
+                                                                       method, rtol, agreement):
     t1 = 2.0
-    run = nldyn.integrate_sensitivities("DormandPrince853", model_of(p), x0, (0.0, t1), u=u,
-                                        rtol=1e-12, atol=1e-13, parameters=True,
-                                        error_control=True)
+    run = nldyn.integrate_sensitivities(method, model_of(p), x0, (0.0, t1), u=u, rtol=rtol,
+                                        atol=rtol * 0.1, parameters=True, error_control=True)
     assert run.ok and run.S_p.shape == (len(x0), len(p))
-    np.testing.assert_allclose(run.x, flow(model_of(p), x0, u, t1), rtol=0, atol=1e-10)
-    # delta = 1e-5 on runs to 1e-13: truncation ~1e-10, the runs' noise ~1e-13 / 1e-5.
+    np.testing.assert_allclose(run.x, flow(model_of(p), x0, u, t1), rtol=0, atol=100 * rtol)
+    # delta = 1e-5 on runs to 1e-13: truncation ~1e-10, the runs' noise ~1e-13 / 1e-5; the
+    # sensitivities themselves are as accurate as the run (Radau's to some 1e-6 here).
     for which, S in (("x", run.S_x), ("u", run.S_u), ("p", run.S_p)):
         np.testing.assert_allclose(S, central_flow_difference(model_of, p, x0, u, t1, which),
-                                   rtol=1e-6, atol=1e-6)
+                                   rtol=agreement, atol=agreement)
 
 
 def test_sensitivity_arguments_raise_value_error():

@@ -24,6 +24,7 @@
 #include "nldyn/integrators/integration_result.hpp"
 #include "nldyn/integrators/output/events.hpp"
 #include "nldyn/integrators/output/observer.hpp"
+#include "nldyn/integrators/steppers/bdf.hpp"
 #include "nldyn/integrators/steppers/explicit_runge_kutta.hpp"
 #include "nldyn/integrators/steppers/implicit_fixed_step.hpp"
 #include "nldyn/integrators/steppers/radau_iia.hpp"

@@ -4,7 +4,7 @@
 /// @file
 /// `Bdf` and `Ndf`: variable-order (1 to 5), variable-step backward differentiation formulas for
 /// stiff systems, in the quasi-constant step-size form of Shampine and Reichelt (MATLAB's
-/// ode15s, SciPy's BDF), with the linear algebra reuse of CVODE.
+/// ode15s, SciPy's BDF), with the Jacobian and its LU kept across steps.
 ///
 ///     auto rober = nldyn::autonomous(nldyn::with_jacobian(f, jacobian));
 ///     auto result = nldyn::integrate(nldyn::Bdf{}, rober, y0, 0.0, 1e11, options);
@@ -14,20 +14,19 @@
 /// solves d - (h / alpha_k) F(t + h, x_pred + d) + psi = 0 for the correction d by the
 /// simplified Newton iteration with the LU of I - c J, c = h / alpha_k. J = dF/dx (the
 /// system's, else differences, detail/system_derivatives.hpp) is evaluated at the start and
-/// again only when Newton fails to converge with an older J; the LU is kept while c stays
-/// within 30 % of the c it was factored for, the Newton increments then scaled by 2 / (1 + c /
-/// c_LU) (CVODE's rule, Hindmarsh et al. 2005, section 2.1). The local error is
-/// error_constant_k ||d||. After k + 1 steps of equal size at order k the stepper chooses among
-/// the orders k - 1, k, k + 1 the one that allows the largest next step, estimating their
-/// errors from nabla^k and nabla^(k+2); h changes by at most the control's max_factor and the
-/// differences are rescaled to it by (R U)^T. The stepper proposes its steps itself
-/// (stepper.hpp, `owns_step_size`). Dense output is the interpolating polynomial of the last
-/// step, of the step's order. The linear algebra is in place for fixed-size states: the loop
-/// does not allocate.
+/// again only when Newton fails to converge with an older J (SciPy's rule); the LU is kept while
+/// c is unchanged, which is for at least k + 1 steps. The local error estimate is
+/// error_constant_k ||d||, Shampine and Reichelt's truncation error of the formula: the local
+/// error of x_new itself is error_constant_k / (alpha_k + error_constant_k) d, so the estimate
+/// is conservative by the factor alpha_k + error_constant_k, 1.5 to 2.45. After k + 1 steps of
+/// equal size at order k the stepper chooses among the orders k - 1, k, k + 1 the one that allows
+/// the largest next step, estimating their errors from nabla^k and nabla^(k+2); h changes by at
+/// most the control's max_factor and the differences are rescaled to it by (R U)^T. The stepper
+/// proposes its steps itself (stepper.hpp, `owns_step_size`). Dense output is the interpolating
+/// polynomial of the last step, of the step's order. The linear algebra is in place for fixed-size
+/// states: the loop does not allocate.
 ///
 /// L. F. Shampine, M. W. Reichelt, "The MATLAB ODE Suite", SIAM J. Sci. Comput. 18 (1997) 1-22.
-/// A. C. Hindmarsh et al., "SUNDIALS: Suite of nonlinear and differential/algebraic equation
-/// solvers", ACM Trans. Math. Softw. 31 (2005) 363-396.
 
 #include <cmath>
 #include <limits>
@@ -91,18 +90,11 @@ class VariableOrderBdf {
           matrix_(x0.size(), x0.size()),
           lu_(x0.size()),
           differences_(x0.size()) {
-      using std::max;
-      using std::min;
-      using std::sqrt;
       PIController<Scalar>::validate(control_);
       for (State* v : {&f_, &predicted_, &history_, &correction_, &increment_, &residual_,
                        &argument_, &scale_}) {
         *v = State::Zero(x0.size());
       }
-      // SciPy's Newton tolerance in the weighted norm: max(10 eps / rtol, min(0.03, sqrt(rtol))).
-      const Scalar eps = Scalar(std::numeric_limits<Real>::epsilon());
-      newton_tolerance_ = max(Scalar(10 * eps / options.rtol),
-                              min(Scalar(Real(0.03)), Scalar(sqrt(Scalar(options.rtol)))));
     }
 
     const ErrorTolerances<State>& tolerances() const { return tolerances_; }
@@ -153,7 +145,7 @@ class VariableOrderBdf {
         current = true;
       }
       for (;;) {
-        if (!factored_ || abs(Scalar(c / factored_c_ - Scalar(1))) > Scalar(kRefactorRatio)) {
+        if (!factored_ || c != factored_c_) {
           factorize(c);
           ++stats.lu_factorizations;
         }
@@ -254,9 +246,12 @@ class VariableOrderBdf {
     int current_order() const { return order_; }
 
    private:
-    /// CVODE's DGMAX: the LU of I - c' J serves while |c / c' - 1| <= 0.3.
-    static constexpr Real kRefactorRatio = Real(0.3);
     static constexpr int kNit = max_newton_iterations;
+    /// Newton's tolerance on the remaining error of d in the weighted norm of the error test:
+    /// RADAU5's and SciPy's bound 0.03, without their tightening to sqrt(rtol) below rtol =
+    /// 1e-3, which costs iterations without accuracy here (the error test weighs d by its
+    /// error constant <= 0.5; BENCHMARKS.md 4b).
+    static constexpr Real kNewtonTolerance = Real(0.03);
 
     Scalar safety() const {
       return control_.safety * Real(2 * kNit + 1) / Real(2 * kNit + newton_iterations_);
@@ -280,7 +275,7 @@ class VariableOrderBdf {
     }
 
     /// The simplified Newton iteration for the correction d (Shampine & Reichelt, section 2.3):
-    /// (I - c_LU J) delta = c F(t_new, x_pred + d) - psi - d, scaled by 2 / (1 + c / c_LU).
+    /// (I - c J) delta = c F(t_new, x_pred + d) - psi - d.
     /// Converged when eta ||delta|| <= the Newton tolerance, eta = theta / (1 - theta) for the
     /// contraction theta (carried over from the last step before the second iteration, as in
     /// RADAU5); failed when theta >= 1, when the error predicted after the remaining iterations
@@ -292,8 +287,6 @@ class VariableOrderBdf {
       using std::pow;
       using std::sqrt;
       const Real eps = std::numeric_limits<Real>::epsilon();
-      const Scalar ratio = c / factored_c_;
-      const Scalar increment_scale = ratio == Scalar(1) ? Scalar(1) : Scalar(2 / (1 + ratio));
       correction_.setZero();
       argument_ = predicted_;
       Scalar eta = pow(max(eta_, Scalar(eps)), Scalar(Real(0.8)));
@@ -306,7 +299,6 @@ class VariableOrderBdf {
         if (!all_finite(f_)) return false;
         residual_ = c * f_ - history_ - correction_;
         detail::lu_solve(lu_, residual_, increment_);
-        if (increment_scale != Scalar(1)) increment_ *= increment_scale;
         Scalar sum(0);
         for (Eigen::Index j = 0; j < increment_.size(); ++j) {
           const Scalar q = increment_(j) / scale_(j);
@@ -318,11 +310,11 @@ class VariableOrderBdf {
           const Scalar theta = norm / previous_norm;
           if (theta >= Scalar(1)) return false;
           eta = theta / (Scalar(1) - theta);
-          if (eta * norm * pow(theta, Scalar(Real(kNit - k))) > newton_tolerance_) return false;
+          if (eta * norm * pow(theta, Scalar(Real(kNit - k))) > kNewtonTolerance) return false;
         }
         argument_ += increment_;
         correction_ += increment_;
-        if (norm == Scalar(0) || eta * norm <= newton_tolerance_) {
+        if (norm == Scalar(0) || eta * norm <= kNewtonTolerance) {
           eta_ = eta;
           return true;
         }
@@ -346,7 +338,6 @@ class VariableOrderBdf {
     State residual_;
     State argument_;
     State scale_;  // Newton's norm weights
-    Scalar newton_tolerance_{};
     Scalar error_{};
     Scalar h_{1};  // the step the differences belong to (signed)
     Scalar factored_c_{1};

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The Jacobian-using (Rosenbrock, TR-BDF2, implicit) and structure-preserving steppers perform no
-// heap allocation for fixed-size states, the LU factorisations included (DESIGN.md).
+// The Jacobian-using (Rosenbrock, Radau IIA, BDF, TR-BDF2, implicit) and structure-preserving
+// steppers perform no heap allocation for fixed-size states, the LU factorisations included
+// (DESIGN.md).
 #include <nldyn/integrators/integrate.hpp>
+#include <nldyn/integrators/steppers/bdf.hpp>
 #include <nldyn/integrators/steppers/radau_iia.hpp>
 #include <nldyn/models/cart_pole.hpp>
 #include <nldyn/models/pendulum.hpp>
@@ -115,6 +117,41 @@ TEST_CASE("No heap allocation in TR-BDF2 with a finite-difference Jacobian",
   const long long allocations = nldyn::test::allocations_during([&] {
     result = nldyn::integrate(nldyn::TrBdf2{}, nldyn::test::RobertsonPlain{},
                               Eigen::Vector3d(1.0, 0.0, 0.0), 0.0, 40.0, options);
+  });
+  REQUIRE(result.ok());
+  CHECK(result.statistics.finite_difference_jacobians > 0);
+  CHECK(allocations == 0);
+}
+
+TEMPLATE_TEST_CASE("No heap allocation in BDF and NDF integration",
+                   "[integrators][allocation][bdf]", nldyn::Bdf, nldyn::Ndf) {
+  nldyn::IntegrateOptions<double> options;
+  options.rtol = 1e-8;
+  for (int i = 0; i <= 10; ++i) options.t_eval.push_back(5.0 * i);
+  nldyn::IntegrationResult<nldyn::Pendulum<>::State> result;
+  result.trajectory.times.reserve(32);
+  result.trajectory.states.reserve(32);
+  const long long plain = nldyn::test::allocations_during(
+      [&] { result = nldyn::integrate(TestType{}, kPendulum, kX0, 0.0, 50.0, options); });
+  REQUIRE(result.ok());
+  CHECK(result.statistics.lu_factorizations > 10);
+  options.t_eval.clear();
+  const long long bare = nldyn::test::allocations_during(
+      [&] { result = nldyn::integrate(TestType{}, kPendulum, kX0, 0.0, 50.0, options); });
+  REQUIRE(result.ok());
+  CHECK(bare == 0);
+  CHECK(plain <= 4);  // the samples' two vectors, independent of the step count
+}
+
+TEST_CASE("No heap allocation in BDF with a finite-difference Jacobian",
+          "[integrators][allocation][bdf]") {
+  nldyn::IntegrateOptions<double> options;
+  options.rtol = 1e-6;
+  options.atol = 1e-10;
+  nldyn::IntegrationResult<Eigen::Vector3d> result;
+  const long long allocations = nldyn::test::allocations_during([&] {
+    result = nldyn::integrate(nldyn::Bdf{}, nldyn::test::RobertsonPlain{},
+                              Eigen::Vector3d(1.0, 0.0, 0.0), 0.0, 1e5, options);
   });
   REQUIRE(result.ok());
   CHECK(result.statistics.finite_difference_jacobians > 0);

@@ -9,6 +9,7 @@
 /// tableaus/bdf.hpp).
 
 #include <array>
+#include <cstddef>
 
 #include <Eigen/Core>
 
@@ -26,6 +27,8 @@ class BackwardDifferences {
   static_assert(MaxOrder >= 1 && MaxOrder <= Formula::max_order,
                 "nldyn::BackwardDifferences: MaxOrder must be in 1..5");
   static constexpr int size = MaxOrder + 3;
+  /// The dimension of the step-change matrices, k + 1 <= MaxOrder + 1.
+  static constexpr std::size_t kMatrixSize = static_cast<std::size_t>(MaxOrder) + 1;
 
   explicit BackwardDifferences(Eigen::Index n) {
     for (State& d : differences_) d = State::Zero(n);
@@ -84,8 +87,8 @@ class BackwardDifferences {
   /// 1, R_i0 = 0, and U = R(1) (Shampine & Reichelt, section 2.2). The polynomial's values at
   /// t_n - m h', m = 0..k, are exact afterwards; the higher differences are left as they are.
   void change_step(int k, const Scalar& factor) {
-    Scalar r[MaxOrder + 1][MaxOrder + 1];
-    Real u[MaxOrder + 1][MaxOrder + 1];
+    Scalar r[kMatrixSize][kMatrixSize];
+    Real u[kMatrixSize][kMatrixSize];
     step_change_matrix(k, factor, r);
     step_change_matrix(k, Real(1), u);
     for (int i = 0; i <= k; ++i) {
@@ -113,8 +116,7 @@ class BackwardDifferences {
 
  private:
   template <class Value>
-  static void step_change_matrix(int k, const Value& factor,
-                                 Value (&r)[MaxOrder + 1][MaxOrder + 1]) {
+  static void step_change_matrix(int k, const Value& factor, Value (&r)[kMatrixSize][kMatrixSize]) {
     for (int j = 0; j <= k; ++j) r[0][j] = Value(1);
     for (int i = 1; i <= k; ++i) {
       r[i][0] = Value(0);
@@ -124,8 +126,8 @@ class BackwardDifferences {
     }
   }
 
-  std::array<State, size> differences_;
-  std::array<State, MaxOrder + 1> rescaled_;  // workspace of change_step
+  std::array<State, static_cast<std::size_t>(size)> differences_;
+  std::array<State, kMatrixSize> rescaled_;  // workspace of change_step
 };
 
 }  // namespace nldyn::detail

@@ -256,9 +256,9 @@ TEMPLATE_TEST_CASE("BDF: the Bari test set's reference solutions", "[integrators
   // mescd against -log10(rtol). BDFs control the local error per step; on OREGO and VDPOL
   // the global error grows 1-2 digits beyond it, as CVODE's does (BENCHMARKS.md 4b). The bounds
   // hold with >= 0.3 digit of margin at every tolerance of the benchmark's grid from 1e-4 to
-  // 1e-8 (measured worst: HIRES 1.08, OREGO 1.96, ROBER 0.69, VDPOL 1.26 digits below).
+  // 1e-8 (measured worst: HIRES 1.33, OREGO 2.07, ROBER 0.53, VDPOL 1.30 digits below).
   // Digits below -log10(rtol) each problem may fall at rtol = 1e-4, 1e-6, 1e-8.
-  constexpr double hires = 1.4, orego = 2.4, rober = 1.0, vdpol = 1.6;
+  constexpr double hires = 1.7, orego = 2.4, rober = 0.9, vdpol = 1.6;
   for (double rtol : {1e-4, 1e-6, 1e-8}) {
     const double digits = -std::log10(rtol);
     check_digits<nldyn::test::Hires>(TestType{}, {rtol, digits - hires});

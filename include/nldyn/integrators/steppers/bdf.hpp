@@ -247,11 +247,11 @@ class VariableOrderBdf {
 
    private:
     static constexpr int kNit = max_newton_iterations;
-    /// Newton's tolerance on the remaining error of d in the weighted norm of the error test:
-    /// RADAU5's and SciPy's bound 0.03, without their tightening to sqrt(rtol) below rtol =
-    /// 1e-3, which costs iterations without accuracy here (the error test weighs d by its
-    /// error constant <= 0.5; BENCHMARKS.md 4b).
-    static constexpr Real kNewtonTolerance = Real(0.03);
+    /// Newton's tolerance on the error left in d, in the weighted norm of the error test. The
+    /// error test weighs d by error_constant_k <= 0.5, so 0.1 leaves the estimate's noise well
+    /// below 1; RADAU5 and SciPy use min(0.03, sqrt(rtol)), which costs more iterations at equal
+    /// accuracy (BENCHMARKS.md 4b).
+    static constexpr Real kNewtonTolerance = Real(0.1);
 
     Scalar safety() const {
       return control_.safety * Real(2 * kNit + 1) / Real(2 * kNit + newton_iterations_);

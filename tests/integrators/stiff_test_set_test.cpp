@@ -6,6 +6,7 @@
 // tolerance on the benchmark's grid rtol = 10^(-4 - k/4), the digits it must reach and the
 // counts it must not exceed. Counts are deterministic; nothing is timed.
 #include <nldyn/integrators/integrate.hpp>
+#include <nldyn/integrators/steppers/bdf.hpp>
 
 #include <cmath>
 
@@ -46,15 +47,18 @@ TEST_CASE("Stiff test set: HIRES at 6 and 8 digits within SciPy's F and CVODE's 
           "[integrators][stiff_test_set]") {
   check_target<nldyn::test::Hires>(nldyn::RadauIIA5{}, {1, 6.0, 1244, 152});
   // 8 digits: within SciPy's F (3129); 214 LUs against CVODE's 208 (one complex and one real
-  // LU per count): the LU target is missed by 3 %.
+  // LU per count): Radau misses the LU target by 3 %, the NDF meets both.
   check_target<nldyn::test::Hires>(nldyn::RadauIIA5{}, {12, 8.0, 3129, 214});
+  check_target<nldyn::test::Hires>(nldyn::Ndf{}, {22, 8.0, 3129, 208});
 }
 
 TEST_CASE("Stiff test set: OREGO at 6 and 8 digits within SciPy's F and CVODE's LUs",
           "[integrators][stiff_test_set]") {
   check_target<nldyn::test::Orego>(nldyn::RadauIIA5{}, {5, 6.0, 6035, 622});
-  // 8 digits: within SciPy's F (12205); 1069 LUs against CVODE's 1029: missed by 4 %.
+  // 8 digits: within SciPy's F (12205); 1069 LUs against CVODE's 1029: Radau misses the LU
+  // target by 4 %, the NDF meets both with fewer F than Radau.
   check_target<nldyn::test::Orego>(nldyn::RadauIIA5{}, {11, 8.0, 12205, 1069});
+  check_target<nldyn::test::Orego>(nldyn::Ndf{}, {22, 8.0, 11518, 1029});
 }
 
 TEST_CASE("Stiff test set: ROBER to 1e11 at 6 and 8 digits within SciPy's F and CVODE's LUs",

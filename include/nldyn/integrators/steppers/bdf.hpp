@@ -114,15 +114,15 @@ class VariableOrderBdf {
       equal_steps_ = 0;
       choose_order_ = false;
       start_jacobian_ = true;
+      fresh_jacobian_ = false;
       factored_ = false;
       eta_ = Scalar(1);
-      t_start_ = t;
       return all_finite(f_);
     }
 
     /// The order-k step (t, x) -> t + h into x_new = x_pred + d. False when Newton failed with
-    /// a Jacobian evaluated for this step (the stepper then proposes h / 2) or met a
-    /// non-finite F or J.
+    /// a Jacobian evaluated since the last accepted step (the stepper then proposes h / 2) or
+    /// met a non-finite F or J.
     template <class System>
     bool attempt(System& system, const Scalar& t, const State& x, const Scalar& h, State& x_new,
                  IntegrationStatistics& stats) {
@@ -137,12 +137,10 @@ class VariableOrderBdf {
       differences_.history(order_, history_);
       for (Eigen::Index j = 0; j < x.size(); ++j) scale_(j) = tolerances_.scale(j, x, predicted_);
       const Scalar c = h / Differences::alpha(order_);
-      bool current = false;  // J was evaluated for this step
       if (start_jacobian_) {
         // At the start point, where F is known (the finite difference needs it).
-        if (!evaluate_jacobian(system, t_start_, x, f_, h, stats)) return false;
+        if (!evaluate_jacobian(system, t, x, f_, h, stats)) return false;
         start_jacobian_ = false;
-        current = true;
       }
       for (;;) {
         if (!factored_ || c != factored_c_) {
@@ -150,7 +148,7 @@ class VariableOrderBdf {
           ++stats.lu_factorizations;
         }
         if (solve_corrector(system, t_new, c, stats)) break;
-        if (current) return false;
+        if (fresh_jacobian_) return false;
         // Newton failed with an older J: J afresh at the predicted point, the same h again.
         if constexpr (!provides_jacobian_v<System, State>) {
           f_ = system(t_new, predicted_);
@@ -158,7 +156,6 @@ class VariableOrderBdf {
           if (!all_finite(f_)) return false;
         }
         if (!evaluate_jacobian(system, t_new, predicted_, f_, h, stats)) return false;
-        current = true;
       }
       x_new = predicted_ + correction_;
       error_ = abs(Differences::error_constant(order_)) * tolerances_.norm(correction_, x, x_new);
@@ -240,10 +237,10 @@ class VariableOrderBdf {
     }
 
     /// The completed step stands; the order chosen after it applies from the next step on.
-    void accept_step() { order_ = next_order_; }
-
-    /// The order of the next step (of the last completed one before accept_step).
-    int current_order() const { return order_; }
+    void accept_step() {
+      order_ = next_order_;
+      fresh_jacobian_ = false;
+    }
 
    private:
     static constexpr int kNit = max_newton_iterations;
@@ -262,6 +259,7 @@ class VariableOrderBdf {
                            const Scalar& h, IntegrationStatistics& stats) {
       detail::system_jacobian(system, t, x, f, h, increments_, jacobian_, stats);
       factored_ = false;
+      fresh_jacobian_ = true;
       // A non-finite J could make the increments zero, a false convergence: the step fails.
       return detail::finite_state(jacobian_);
     }
@@ -344,14 +342,14 @@ class VariableOrderBdf {
     Scalar eta_{1};
     Scalar lower_error_{};
     Scalar higher_error_{};
-    Scalar t_start_{};
     int order_ = 1;
     int next_order_ = 1;
     int equal_steps_ = 0;
     int newton_iterations_ = 1;
     bool choose_order_ = false;
-    bool start_jacobian_ = true;  // J is due at the start point
-    bool factored_ = false;       // the LU belongs to J and factored_c_
+    bool start_jacobian_ = true;   // J is due at the start point
+    bool fresh_jacobian_ = false;  // J was evaluated since the last accepted step
+    bool factored_ = false;        // the LU belongs to J and factored_c_
   };
 };
 

@@ -399,3 +399,37 @@ TEST_CASE("BDF: invalid options throw, naming the value", "[integrators][bdf]") 
   options.jacobian_differences.factor = 2.0;
   CHECK(message(options).find("jacobian_differences.factor") != std::string::npos);
 }
+
+namespace {
+struct LinearRotation {
+  DampedRotation problem;
+  Vector2 operator()(double /*t*/, const Vector2& y) const { return problem.matrix() * y; }
+  Eigen::Matrix2d jacobian(double /*t*/, const Vector2& /*y*/) const { return problem.matrix(); }
+};
+
+/// The observed order of the global error against the number of steps between two
+/// tolerances, for the BDF capped at order K.
+template <int K>
+double observed_order() {
+  const LinearRotation system;
+  const Vector2 x0 = system.problem.exact(0.0);
+  double log_error[2], log_steps[2];
+  const double rtols[2] = {1e-5, 1e-8};
+  for (int i = 0; i < 2; ++i) {
+    const auto result = nldyn::integrate(nldyn::VariableOrderBdf<nldyn::tableaus::Bdf, K>{}, system,
+                                         x0, 0.0, 2.0, tolerances(rtols[i], rtols[i]));
+    REQUIRE(result.ok());
+    log_error[i] = std::log((result.x - system.problem.exact(2.0)).norm());
+    log_steps[i] = std::log(static_cast<double>(result.statistics.accepted_steps));
+  }
+  return -(log_error[1] - log_error[0]) / (log_steps[1] - log_steps[0]);
+}
+}  // namespace
+
+TEST_CASE("BDF: capped at order k, the global error falls as steps^-k", "[integrators][bdf]") {
+  const double orders[3] = {observed_order<1>(), observed_order<2>(), observed_order<3>()};
+  for (int k = 1; k <= 3; ++k) {
+    INFO("order cap " << k << ": observed " << orders[k - 1]);
+    CHECK(std::abs(orders[k - 1] - k) < 0.25);  // measured within 0.12
+  }
+}

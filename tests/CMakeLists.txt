@@ -72,7 +72,8 @@ nldyn_add_test(rosenbrock_test integrators/rosenbrock_test.cpp integrators/tr_bd
                integrators/stiff_jacobian_test.cpp)
 nldyn_add_test(implicit_test integrators/implicit_test.cpp)
 nldyn_add_test(structure_preserving_test integrators/structure_preserving_test.cpp)
-nldyn_add_test(stiffness_detection_test integrators/stiffness_detection_test.cpp)
+nldyn_add_test(stiffness_detection_test integrators/stiffness_detection_test.cpp
+               integrators/stiffness_switching_test.cpp)
 nldyn_add_test(stiff_no_allocation_test integrators/stiff_no_allocation_test.cpp)
 nldyn_add_test(discrete_test discrete/discretized_model_test.cpp
   discrete/forward_sensitivities_test.cpp)

@@ -43,6 +43,7 @@
 #include "nldyn/integrators/steppers/implicit_fixed_step.hpp"
 #include "nldyn/integrators/steppers/radau_iia.hpp"
 #include "nldyn/integrators/steppers/rosenbrock.hpp"
+#include "nldyn/integrators/steppers/stiffness_switching.hpp"
 #include "nldyn/integrators/steppers/structure_preserving.hpp"
 #include "nldyn/integrators/steppers/tr_bdf2.hpp"
 #include "nldyn/integrators/switched_integration.hpp"

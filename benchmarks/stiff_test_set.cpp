@@ -4,8 +4,9 @@
 // 1e11) and VDPOL (eps = 1e-6, t to 2), each with the test set's reference solution at the end
 // of its interval (tests/support/stiff_systems.hpp cites each value) and the test set's atol
 // (1e-4 rtol for HIRES and ROBER, rtol for OREGO and VDPOL). For rtol = 10^(-4 - k/4), k = 0..24,
-// every nldyn method for stiff problems (Rodas4, Rodas5P, Radau IIA 5, TR-BDF2, BDF, NDF) and CVODE
-// (BDF, dense direct solver, the same analytic Jacobian) solve each problem in the same run; a row
+// every nldyn method for stiff problems (Rodas4, Rodas5P, Radau IIA 5, TR-BDF2, BDF, NDF, and
+// Dormand-Prince 5(4) switching to the BDF) and CVODE (BDF, dense direct solver, the same analytic
+// Jacobian) solve each problem in the same run; a row
 // gives the mixed error significant correct digits (mescd, the test set's measure), the
 // accepted and rejected steps, and the counts of F, Jacobian evaluations and LU
 // factorisations (Radau: one real and one complex LU per count, as RADAU5 counts them; CVODE:
@@ -26,6 +27,7 @@
 #include <nldyn/integrators/steppers/bdf.hpp>
 #include <nldyn/integrators/steppers/radau_iia.hpp>
 #include <nldyn/integrators/steppers/rosenbrock.hpp>
+#include <nldyn/integrators/steppers/stiffness_switching.hpp>
 #include <nldyn/integrators/steppers/tr_bdf2.hpp>
 
 #include "support/stiff_systems.hpp"
@@ -157,6 +159,7 @@ void problem_table(const char* name, const std::vector<double>& rtols,
     runs.push_back(nldyn_run<Problem>("TR-BDF2", nldyn::TrBdf2{}, rtol));
     runs.push_back(nldyn_run<Problem>("BDF", nldyn::Bdf{}, rtol));
     runs.push_back(nldyn_run<Problem>("NDF", nldyn::Ndf{}, rtol));
+    runs.push_back(nldyn_run<Problem>("DP54 -> BDF", nldyn::StiffnessSwitching<>{}, rtol));
 #if NLDYN_BENCH_HAVE_CVODE
     runs.push_back(cvode_run<Problem>(rtol));
 #endif

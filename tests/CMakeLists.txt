@@ -72,7 +72,8 @@ nldyn_add_test(rosenbrock_test integrators/rosenbrock_test.cpp integrators/tr_bd
                integrators/stiff_jacobian_test.cpp)
 nldyn_add_test(implicit_test integrators/implicit_test.cpp)
 nldyn_add_test(structure_preserving_test integrators/structure_preserving_test.cpp)
-nldyn_add_test(stiffness_detection_test integrators/stiffness_detection_test.cpp)
+nldyn_add_test(stiffness_detection_test integrators/stiffness_detection_test.cpp
+               integrators/stiffness_switching_test.cpp)
 nldyn_add_test(stiff_no_allocation_test integrators/stiff_no_allocation_test.cpp)
 nldyn_add_test(discrete_test discrete/discretized_model_test.cpp
   discrete/forward_sensitivities_test.cpp discrete/stiff_sensitivities_test.cpp)
@@ -169,7 +170,7 @@ if(NLDYN_CHECK_HEADERS)
 endif()
 
 add_subdirectory(package)
-nldyn_add_test(stiff_test integrators/radau_test.cpp integrators/rodas5p_test.cpp
+nldyn_add_test(stiff_test integrators/bdf_test.cpp integrators/radau_test.cpp integrators/rodas5p_test.cpp
                integrators/stiff_test_set_test.cpp)
 if(NOT NLDYN_BUILD_FUZZERS)
   add_subdirectory(fuzz)  # the corpus replays

@@ -24,10 +24,12 @@
 #include "nldyn/integrators/integration_result.hpp"
 #include "nldyn/integrators/output/events.hpp"
 #include "nldyn/integrators/output/observer.hpp"
+#include "nldyn/integrators/steppers/bdf.hpp"
 #include "nldyn/integrators/steppers/explicit_runge_kutta.hpp"
 #include "nldyn/integrators/steppers/implicit_fixed_step.hpp"
 #include "nldyn/integrators/steppers/radau_iia.hpp"
 #include "nldyn/integrators/steppers/rosenbrock.hpp"
+#include "nldyn/integrators/steppers/stiffness_switching.hpp"
 #include "nldyn/integrators/steppers/structure_preserving.hpp"
 #include "nldyn/integrators/steppers/tr_bdf2.hpp"
 

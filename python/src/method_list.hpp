@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "nldyn/integrators/stepper.hpp"
+#include "nldyn/integrators/steppers/bdf.hpp"
 #include "nldyn/integrators/steppers/explicit_runge_kutta.hpp"
 #include "nldyn/integrators/steppers/implicit_fixed_step.hpp"
 #include "nldyn/integrators/steppers/radau_iia.hpp"
@@ -34,7 +35,8 @@ inline constexpr bool uses_time_derivative_v =
 template <class Method>
 inline constexpr bool uses_jacobian_v =
     uses_time_derivative_v<Method> || std::is_same_v<Method, TrBdf2> ||
-    std::is_same_v<Method, RadauIIA5> ||
+    std::is_same_v<Method, RadauIIA5> || std::is_same_v<Method, Bdf> ||
+    std::is_same_v<Method, Ndf> ||
     std::is_same_v<Method, BackwardEuler> || std::is_same_v<Method, ImplicitMidpoint> ||
     std::is_same_v<Method, Trapezoidal>;
 
@@ -56,6 +58,8 @@ inline constexpr bool uses_jacobian_v =
   X(Rodas4)                     \
   X(Rodas5P)                    \
   X(RadauIIA5)                  \
+  X(Bdf)                        \
+  X(Ndf)                        \
   X(TrBdf2)                     \
   X(BackwardEuler)              \
   X(ImplicitMidpoint)           \

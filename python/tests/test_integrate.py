@@ -11,7 +11,7 @@ from scipy.special import ellipk
 import nldyn
 
 ADAPTIVE = ["BogackiShampine32", "DormandPrince54", "Tsitouras54", "DormandPrince853",
-            "Verner76", "Verner98", "Rodas4", "Rodas5P", "RadauIIA5", "TrBdf2"]
+            "Verner76", "Verner98", "Rodas4", "Rodas5P", "RadauIIA5", "Bdf", "Ndf", "TrBdf2"]
 FIXED = {"ExplicitEuler": 1, "Heun": 2, "ExplicitMidpoint": 2, "Ralston3": 3, "RungeKutta4": 4,
          "ThreeEighthsRule": 4, "BackwardEuler": 1, "ImplicitMidpoint": 2, "Trapezoidal": 2,
          "SemiImplicitEuler": 1, "SymplecticEuler": 1, "StormerVerlet": 2}
@@ -46,7 +46,7 @@ def cart_pole_rhs(model, force):
 
 @pytest.mark.parametrize("problem", sorted(PROBLEMS))
 @pytest.mark.parametrize("method", ["DormandPrince54", "Tsitouras54", "DormandPrince853",
-                                    "Verner98", "Rodas4", "Rodas5P", "RadauIIA5"])
+                                    "Verner98", "Rodas4", "Rodas5P", "RadauIIA5", "Bdf"])
 @pytest.mark.parametrize("tolerance", [1e-6, 1e-9])
 def test_adaptive_methods_agree_with_solve_ivp_to_the_tolerance_asked(problem, method, tolerance):
     model, keywords, rhs, x0, t1 = PROBLEMS[problem]
@@ -64,7 +64,9 @@ def test_adaptive_methods_agree_with_solve_ivp_to_the_tolerance_asked(problem, m
     # error of a correct method is within a small factor of it (these measured 0.1x-4x); a
     # wrong stage or sign misses by orders of magnitude. And in any case within 1000 tol of
     # the solution's scale (the cart-pole amplifies local errors by ~100 over 5 s).
-    peer = "DOP853" if method in ("DormandPrince853", "Verner98") else "RK45"
+    # The stiff methods against SciPy's implicit solvers of their kind.
+    peer = {"DormandPrince853": "DOP853", "Verner98": "DOP853", "RadauIIA5": "Radau",
+            "Rodas5P": "Radau", "Bdf": "BDF"}.get(method, "RK45")
     scipy_error = np.max(np.abs(
         solve_ivp(rhs, (0.0, t1), x0, method=peer, rtol=tolerance, atol=tolerance,
                   t_eval=t_eval).y.T - expected))

@@ -149,6 +149,7 @@ class EventLocator {
         outcome.kind = EventOutcome<State>::Kind::non_finite_crossing;
         outcome.t = when[first];
         outcome.x = x_end;  // not used: the run ends at the step's start
+        outcome.before = x_end;
         return outcome;
       }
       bool ended = false;
@@ -226,12 +227,12 @@ class EventLocator {
     ++occurrences_[I];
     outcome.t = t;
     outcome.x = x;
+    outcome.before = x;
     if (event.stop_after > 0 && occurrences_[I] >= event.stop_after) {
       outcome.kind = EventOutcome<State>::Kind::stop;
       return true;
     }
     if constexpr (std::decay_t<decltype(event)>::resets) {
-      outcome.before = x;
       using Result = decltype(event.callback(t, outcome.x));
       bool keep_going = true;
       if constexpr (std::is_same_v<Result, void>) {

@@ -3,8 +3,8 @@
 // Duffing with arbitrary parameters (model_zoo.hpp's smooth models).
 //   - DiscretizedModel under every fixed-step method, with any h and substeps, stepped from
 //     any state and input (NaN, inf, 1e300 among them): `step` and `step_and_jacobians` (with
-//     and without P) agree on whether the step stands and on x+ (or the tangent overflowed
-//     first: non_finite_sensitivity); a step that stands has
+//     and without P) agree on whether the step stands (a step that stands may still have
+//     a tangent that overflows: non_finite_sensitivity) and on x+; a step that stands has
 //     finite x+, A, B (and P); a refused one returns the start x with A = I, B = 0, P = 0.
 //   - integrate_sensitivities with one method per tangent engine (explicit fixed and adaptive,
 //     Rosenbrock, Radau IIA), from arbitrary intervals, tolerances and t_eval: the result is
@@ -53,11 +53,13 @@ void step_discretized(const Method& /*method*/, const Model& model, nldyn::fuzz:
   const auto with_jacobians = plant.step_and_jacobians(x, u);
   const auto with_parameters = plant.step_and_jacobians(x, u, nldyn::parameter_jacobian);
   const bool stands = plain.status == nldyn::IntegrationStatus::success;
-  // The tangent may overflow before the state does (A grows like the product of the
-  // substeps' Jacobians): non_finite_sensitivity may stand for any status of the plain step.
+  // Both refuse or both stand. The reason may differ: the tangent may overflow before the
+  // state does (non_finite_sensitivity), and an implicit stage iterated on dual numbers may
+  // fail to converge where the plain one met a non-finite value first.
   for (const auto status : {with_jacobians.status, with_parameters.status}) {
+    const bool refused = status != nldyn::IntegrationStatus::success;
     NLDYN_FUZZ_CHECK(
-        status == plain.status || status == nldyn::IntegrationStatus::non_finite_sensitivity,
+        stands ? (!refused || status == nldyn::IntegrationStatus::non_finite_sensitivity) : refused,
         std::string("step and step_and_jacobians disagree: ") + nldyn::to_string(plain.status) +
             " vs " + nldyn::to_string(status));
   }

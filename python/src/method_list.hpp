@@ -36,9 +36,8 @@ template <class Method>
 inline constexpr bool uses_jacobian_v =
     uses_time_derivative_v<Method> || std::is_same_v<Method, TrBdf2> ||
     std::is_same_v<Method, RadauIIA5> || std::is_same_v<Method, Bdf> ||
-    std::is_same_v<Method, Ndf> ||
-    std::is_same_v<Method, BackwardEuler> || std::is_same_v<Method, ImplicitMidpoint> ||
-    std::is_same_v<Method, Trapezoidal>;
+    std::is_same_v<Method, Ndf> || std::is_same_v<Method, BackwardEuler> ||
+    std::is_same_v<Method, ImplicitMidpoint> || std::is_same_v<Method, Trapezoidal>;
 
 // One line per method: its name and its type (X-macro, so the name list and the dispatch
 // cannot disagree).

@@ -25,10 +25,14 @@
 //   nldyn_stiff_test_set --time     full tables, then wall time at 6 and 8 digits: for each
 //                                   problem the fastest nldyn run reaching the digits against
 //                                   CVODE's BDF run reaching them (minimum over repetitions)
+//   --per-decade N                  N tolerances per decade instead of 4
+//
+// benchmarks/python/stiff_test_set_scipy.py gives SciPy's side on the same grid.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <limits>
@@ -156,14 +160,41 @@ Run cvode_run(double rtol, int multistep_method = CV_BDF) {
 }
 #endif
 
-/// The cheapest run (fewest F) of `method` with at least `digits` correct digits.
-const Run* cheapest(const std::vector<Run>& runs, const std::string& method, double digits) {
+/// The cheapest run (fewest F) of `method` with at least `digits` correct digits; with `keep`,
+/// only a run after which every tighter rtol of the grid reaches them too (the runs of a method
+/// come in order of decreasing rtol). The end point's error can cancel by chance in one run,
+/// which a fine grid finds; the kept measure does not reward that.
+const Run* cheapest(const std::vector<Run>& runs, const std::string& method, double digits,
+                    bool keep = false) {
   const Run* best = nullptr;
-  for (const Run& run : runs) {
-    if (run.method != method || !run.ok || run.mescd < digits) continue;
-    if (best == nullptr || run.rhs < best->rhs) best = &run;
+  bool kept = true;  // every tighter run of the method so far reaches the digits
+  for (auto run = runs.rbegin(); run != runs.rend(); ++run) {
+    if (run->method != method) continue;
+    const bool reached = run->ok && run->mescd >= digits;
+    kept = kept && reached;
+    if (!reached || (keep && !kept)) continue;
+    if (best == nullptr || run->rhs <= best->rhs) best = &*run;
   }
   return best;
+}
+
+/// F at exactly `digits`, from the least-squares line of log10(F) against mescd through the
+/// method's runs within one digit of the level (at least 3, on both sides of it); 0 when there
+/// are not. A line through the neighbours is not moved much by one run's lucky cancellation.
+double fitted_rhs(const std::vector<Run>& runs, const std::string& method, double digits) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  bool below = false, above = false;
+  for (const Run& run : runs) {
+    if (run.method != method || !run.ok || std::abs(run.mescd - digits) > 1) continue;
+    const double x = run.mescd;
+    const double y = std::log10(static_cast<double>(run.rhs));
+    n += 1, sx += x, sy += y, sxx += x * x, sxy += x * y;
+    below = below || x < digits;
+    above = above || x > digits;
+  }
+  if (n < 3 || !below || !above) return 0;
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  return std::pow(10.0, (sy - slope * sx) / n + slope * digits);
 }
 
 /// Wall time of one run: the minimum over at least 5 repetitions and 0.3 s (at most 200).
@@ -283,9 +314,14 @@ void problem_table(const char* name, const std::vector<Run>& runs,
                 run.rtol, run.ok ? "" : "FAILED ", run.mescd, run.steps, run.rejected, run.rhs,
                 run.jacobians, run.lus);
   }
-  std::printf("\nCheapest run reaching 6 and 8 digits (F, J, LU at that run's rtol):\n\n");
-  std::printf("| method | 6 digits: F / J / LU (rtol) | 8 digits: F / J / LU (rtol) |\n");
-  std::printf("|---|---|---|\n");
+  std::printf(
+      "\nCheapest run reaching 6 and 8 digits (F, J, LU at that run's rtol), the cheapest that\n"
+      "keeps them (every tighter rtol reaches them too), and F at the digits from a line fitted\n"
+      "through the runs within one digit:\n\n");
+  std::printf(
+      "| method | 6 digits: F / J / LU (rtol) | kept: F (rtol) | fitted F | 8 digits: F / J / LU "
+      "(rtol) | kept: F (rtol) | fitted F |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
   std::vector<std::string> methods;
   for (const Run& run : runs) {
     bool seen = false;
@@ -301,24 +337,52 @@ void problem_table(const char* name, const std::vector<Run>& runs,
       } else {
         std::printf(" %ld / %ld / %ld (%.3g) |", best->rhs, best->jacobians, best->lus, best->rtol);
       }
+      const Run* kept = cheapest(runs, method, digits, true);
+      if (kept == nullptr) {
+        std::printf(" not kept |");
+      } else {
+        std::printf(" %ld (%.3g) |", kept->rhs, kept->rtol);
+      }
+      const double fitted = fitted_rhs(runs, method, digits);
+      if (fitted > 0) {
+        std::printf(" %.0f |", fitted);
+      } else {
+        std::printf(" - |");
+      }
     }
     std::printf("\n");
   }
   if (scipy_best != nullptr) {
-    std::printf("| SciPy's best (issue 23) | %.0f F | %.0f F |\n", scipy_best[0], scipy_best[1]);
+    std::printf("| SciPy's best (issue 23) | %.0f F | | | %.0f F | | |\n", scipy_best[0],
+                scipy_best[1]);
   }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
-  const bool timed = argc > 1 && std::strcmp(argv[1], "--time") == 0;
+  bool quick = false;
+  bool timed = false;
+  int per_decade = 4;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--quick") == 0) {
+      quick = true;
+    } else if (std::strcmp(argv[i], "--time") == 0) {
+      timed = true;
+    } else if (std::strcmp(argv[i], "--per-decade") == 0 && i + 1 < argc) {
+      per_decade = std::max(1, std::atoi(argv[++i]));
+    } else {
+      std::fprintf(stderr, "usage: %s [--quick | --time] [--per-decade N]\n", argv[0]);
+      return 2;
+    }
+  }
   std::vector<double> rtols;
   if (quick) {
     rtols = {1e-4, 1e-6};
   } else {
-    for (int k = 0; k <= 24; ++k) rtols.push_back(std::pow(10.0, -4.0 - 0.25 * k));
+    for (int k = 0; k <= 6 * per_decade; ++k) {
+      rtols.push_back(std::pow(10.0, -4.0 - static_cast<double>(k) / per_decade));
+    }
   }
   std::printf("# Stiff test set: work against precision (counts%s)\n",
               timed ? ", then wall time" : ", nothing timed");

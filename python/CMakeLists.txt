@@ -129,4 +129,10 @@ if((NLDYN_BUILD_TESTS OR NLDYN_BUILD_BENCHMARKS) AND nldyn_scipy_ok EQUAL 0)
   set_tests_properties(python_peer_benchmark_smoke PROPERTIES
     LABELS benchmark
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
+  # SciPy's side of the stiff test set (no nldyn module needed), two tolerances.
+  add_test(NAME python_stiff_test_set_scipy_smoke
+    COMMAND "${Python3_EXECUTABLE}"
+            "${PROJECT_SOURCE_DIR}/benchmarks/python/stiff_test_set_scipy.py" --quick)
+  set_tests_properties(python_stiff_test_set_scipy_smoke PROPERTIES
+    LABELS benchmark ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 endif()

@@ -176,6 +176,7 @@ endif()
 
 add_subdirectory(package)
 nldyn_add_test(stiff_test integrators/bdf_test.cpp integrators/radau_test.cpp integrators/rodas5p_test.cpp
+               integrators/falling_stiffness_test.cpp
                integrators/stiff_test_set_test.cpp)
 if(NOT NLDYN_BUILD_FUZZERS)
   add_subdirectory(fuzz)  # the corpus replays

@@ -15,7 +15,9 @@
 /// simplified Newton iteration with the LU of I - c J, c = h / alpha_k. J = dF/dx (the
 /// system's, else differences, detail/system_derivatives.hpp) is evaluated at the start and
 /// again only when Newton fails to converge with an older J (SciPy's rule); the LU is kept while
-/// c is unchanged, which is for at least k + 1 steps. The local error estimate is
+/// c is unchanged, which is for at least k + 1 steps. At least every other solve with a kept J
+/// measures Newton's contraction in a second iteration, so that a J that no longer fits fails
+/// Newton instead of passing off tiny increments as converged. The local error estimate is
 /// error_constant_k ||d||, Shampine and Reichelt's truncation error of the formula: the local
 /// error of x_new itself is error_constant_k / (alpha_k + error_constant_k) d, so the estimate
 /// is conservative by the factor alpha_k + error_constant_k, 1.5 to 2.45. After k + 1 steps of
@@ -115,6 +117,7 @@ class VariableOrderBdf {
       choose_order_ = false;
       start_jacobian_ = true;
       fresh_jacobian_ = false;
+      measured_before_ = false;
       factored_ = false;
       eta_ = Scalar(1);
       return all_finite(f_);
@@ -312,8 +315,16 @@ class VariableOrderBdf {
         }
         argument_ += increment_;
         correction_ += increment_;
-        if (norm == Scalar(0) || eta * norm <= kNewtonTolerance) {
+        // The first iteration's eta is carried over from an earlier solve. With a J kept from
+        // an earlier step it cannot tell a converged iteration from one whose matrix no longer
+        // fits (stiffness that has fallen since: tiny increments that converge nowhere, and
+        // steps that grow on their tiny error estimates), so it decides alone only after a
+        // solve that measured its contraction with this J: at least every other solve does.
+        const bool measured = k > 1 || fresh_jacobian_;
+        if (norm == Scalar(0) ||
+            ((measured || measured_before_) && eta * norm <= kNewtonTolerance)) {
           eta_ = eta;
+          measured_before_ = measured;
           return true;
         }
         previous_norm = max(norm, Scalar(eps));
@@ -347,9 +358,10 @@ class VariableOrderBdf {
     int equal_steps_ = 0;
     int newton_iterations_ = 1;
     bool choose_order_ = false;
-    bool start_jacobian_ = true;   // J is due at the start point
-    bool fresh_jacobian_ = false;  // J was evaluated since the last accepted step
-    bool factored_ = false;        // the LU belongs to J and factored_c_
+    bool start_jacobian_ = true;    // J is due at the start point
+    bool fresh_jacobian_ = false;   // J was evaluated since the last accepted step
+    bool measured_before_ = false;  // the last converged solve measured its contraction
+    bool factored_ = false;         // the LU belongs to J and factored_c_
   };
 };
 

@@ -14,8 +14,9 @@
 /// of (alpha + i beta)/h I - J per factorisation (counted together as one in
 /// statistics.lu_factorizations, as RADAU5 counts them). J = dF/dx (the system's, else
 /// differences, detail/system_derivatives.hpp) is kept across steps while Newton converges fast
-/// (contraction theta <= 0.001), and the LU is kept with it while the proposed step changes by
-/// less than a factor in [1, 1.2]. Newton starts from the previous step's collocation
+/// (contraction theta <= 0.001; with a kept J every solve measures it in a second iteration),
+/// and the LU is kept with it while the proposed step changes by less than a factor in
+/// [1, 1.2]. Newton starts from the previous step's collocation
 /// polynomial. The step size comes from Gustafsson's predictive controller with RADAU5's
 /// Newton-dependent safety factor; the stepper proposes it itself (stepper.hpp,
 /// `owns_step_size`). The linear algebra is in place for fixed-size states: the loop does not
@@ -429,7 +430,15 @@ class RadauIIA5 {
           w3_(j) += complex_solution_(j).imag();
         }
         transform_to_z();
-        if (eta_ * norm <= newton_tolerance_) return true;
+        // The first iteration's eta is carried over from an earlier solve. With a J kept from
+        // an earlier step it cannot tell a converged iteration from one whose matrix no longer
+        // fits (stiffness that has fallen since: tiny increments that converge nowhere), so it
+        // decides alone only with a J evaluated for this step; otherwise a second iteration
+        // measures the contraction, which also decides whether J is evaluated afresh
+        // (accept_step). (Every other solve, as the BDF does, is not enough here: one false
+        // step lets the controller grow the next step tenfold.)
+        const bool measured = k > 1 || fresh_jacobian_;
+        if (measured && eta_ * norm <= newton_tolerance_) return true;
       }
     }
 

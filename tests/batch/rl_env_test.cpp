@@ -7,10 +7,12 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <random>
 #include <stdexcept>
 #include <vector>
 
+#include "nldyn/batch/batch_stepper.hpp"
 #include "nldyn/integrators/integrate.hpp"
 #include "nldyn/rl/cart_pole_env.hpp"
 #include "nldyn/rl/pendulum_env.hpp"
@@ -320,5 +322,300 @@ TEST_CASE("PendulumEnv rk4: a step is scalar nldyn RK4 on the continuous pendulu
                                     0.0, 0.05, o);
     CHECK(std::abs(env.states()(i, 0) - r.x(0)) <= 1e-15 * std::max(1.0, std::abs(r.x(0))));
     CHECK(std::abs(env.states()(i, 1) - std::clamp(r.x(1), -8.0, 8.0)) <= 1e-15);
+  }
+}
+
+namespace {
+// The environments' step written out as the plain sequence it is defined by: the inputs, the
+// batch engine's masked step (BatchStepper with the active flags), then scalar bookkeeping
+// lane by lane (gymnasium's TimeLimit and autoreset) and the resets from each
+// sub-environment's SeededUniform in index order. The environments must give the same bits.
+struct ReferenceEpisodes {
+  ReferenceEpisodes(int n, AutoresetMode mode, int max_episode_steps)
+      : same_step(mode == AutoresetMode::same_step),
+        max_steps(max_episode_steps),
+        elapsed(static_cast<std::size_t>(n), 0),
+        pending(static_cast<std::size_t>(n), 0),
+        active(static_cast<std::size_t>(n), 1),
+        rewards(static_cast<std::size_t>(n), 0.0),
+        terminated(static_cast<std::size_t>(n), 0),
+        truncated(static_cast<std::size_t>(n), 0) {}
+
+  void begin_step() {
+    for (std::size_t i = 0; i < active.size(); ++i) active[i] = pending[i] != 0 ? 0 : 1;
+  }
+
+  // terminal(i), reward(i) of the stepped lanes; reset(i) and save_final(i) as they are due.
+  template <class Terminal, class Reward, class Reset, class SaveFinal>
+  void end_step(Terminal terminal, Reward reward, Reset reset, SaveFinal save_final) {
+    std::vector<int> due;
+    for (std::size_t i = 0; i < active.size(); ++i) {
+      const int k = static_cast<int>(i);
+      const bool stepped = active[i] != 0;
+      if (stepped) {
+        ++elapsed[i];
+        terminated[i] = terminal(k) ? 1 : 0;
+        truncated[i] = elapsed[i] >= max_steps ? 1 : 0;
+        rewards[i] = reward(k);
+      } else {
+        elapsed[i] = 0;
+        terminated[i] = 0;
+        truncated[i] = 0;
+        rewards[i] = 0.0;
+      }
+      const bool done = terminated[i] != 0 || truncated[i] != 0;
+      pending[i] = done && !same_step ? 1 : 0;
+      if (same_step ? done : !stepped) due.push_back(k);
+    }
+    for (const int i : due) {
+      if (same_step) {
+        save_final(i);
+        elapsed[static_cast<std::size_t>(i)] = 0;
+      }
+      reset(i);
+    }
+  }
+
+  bool same_step;
+  int max_steps;
+  std::vector<int> elapsed;
+  std::vector<unsigned char> pending, active;
+  std::vector<double> rewards;
+  std::vector<unsigned char> terminated, truncated;
+};
+
+struct ReferenceCartPole {
+  ReferenceCartPole(int n, std::uint64_t seed, const CartPoleEnv::Options& options)
+      : kinematics(options.kinematics),
+        episodes(n, options.autoreset, options.max_episode_steps),
+        model(CartPoleEnv::model(), n),
+        x(n),
+        final_x(n),
+        u(n),
+        rngs(static_cast<std::size_t>(n)) {
+    for (int i = 0; i < n; ++i) {
+      rngs[static_cast<std::size_t>(i)].reseed(seed, static_cast<std::uint64_t>(i));
+      reset_one(i);
+    }
+  }
+
+  void reset_one(int i) {
+    auto& rng = rngs[static_cast<std::size_t>(i)];
+    x(i, 2) = rng.uniform(-0.05, 0.05);
+    x(i, 3) = rng.uniform(-0.05, 0.05);
+    x(i, 0) = rng.uniform(-0.05, 0.05);
+    x(i, 1) = rng.uniform(-0.05, 0.05);
+    if (!status.empty()) status[static_cast<std::size_t>(i)] = nldyn::batch::LaneStatus::ok;
+  }
+
+  void step(const std::vector<int>& actions) {
+    for (int i = 0; i < x.size(); ++i)
+      u(i, 0) = actions[static_cast<std::size_t>(i)] == 1 ? 10.0 : -10.0;
+    episodes.begin_step();
+    using nldyn::batch::BatchStepper;
+    if (kinematics == CartPoleKinematics::euler) {
+      BatchStepper<nldyn::tableaus::Euler>::step(model, x, u, 0.02, 1, status, &episodes.active);
+    } else if (kinematics == CartPoleKinematics::semi_implicit_euler) {
+      BatchStepper<nldyn::SemiImplicitEuler>::step(model, x, u, 0.02, 1, status, &episodes.active);
+    } else {
+      BatchStepper<nldyn::tableaus::ClassicRungeKutta4>::step(model, x, u, 0.02, 1, status,
+                                                              &episodes.active);
+    }
+    episodes.end_step(
+        [&](int i) {
+          const double y = x(i, 2), theta = x(i, 0);
+          return status[static_cast<std::size_t>(i)] != nldyn::batch::LaneStatus::ok || y < -2.4 ||
+                 y > 2.4 || theta < -CartPoleEnv::theta_threshold ||
+                 theta > CartPoleEnv::theta_threshold;
+        },
+        [](int) { return 1.0; }, [&](int i) { reset_one(i); },
+        [&](int i) { final_x.set(i, x.get(i)); });
+  }
+
+  CartPoleKinematics kinematics;
+  ReferenceEpisodes episodes;
+  nldyn::batch::BatchModel<nldyn::CartPole<double>> model;
+  nldyn::batch::BatchStates<4> x, final_x;
+  nldyn::batch::BatchStates<1> u;
+  std::vector<nldyn::rl::SeededUniform> rngs;
+  std::vector<nldyn::batch::LaneStatus> status;
+};
+
+struct ReferencePendulum {
+  ReferencePendulum(int n, std::uint64_t seed, const PendulumEnv::Options& options)
+      : kinematics(options.kinematics),
+        episodes(n, options.autoreset, options.max_episode_steps),
+        model(PendulumEnv::model(), n),
+        x(n),
+        start(n),
+        final_x(n),
+        u(n),
+        rngs(static_cast<std::size_t>(n)) {
+    for (int i = 0; i < n; ++i) {
+      rngs[static_cast<std::size_t>(i)].reseed(seed, static_cast<std::uint64_t>(i));
+      reset_one(i);
+    }
+  }
+
+  void reset_one(int i) {
+    auto& rng = rngs[static_cast<std::size_t>(i)];
+    x(i, 0) = rng.uniform(-M_PI, M_PI) + M_PI;
+    x(i, 1) = rng.uniform(-1.0, 1.0);
+    if (!status.empty()) status[static_cast<std::size_t>(i)] = nldyn::batch::LaneStatus::ok;
+  }
+
+  void step(const std::vector<double>& torques) {
+    for (int i = 0; i < x.size(); ++i)
+      u(i, 0) = std::clamp(torques[static_cast<std::size_t>(i)], -2.0, 2.0);
+    start = x;
+    episodes.begin_step();
+    using nldyn::batch::BatchStepper;
+    if (kinematics == PendulumKinematics::euler) {
+      BatchStepper<nldyn::SemiImplicitEuler>::step(model, x, u, 0.05, 1, status, &episodes.active);
+    } else {
+      BatchStepper<nldyn::tableaus::ClassicRungeKutta4>::step(model, x, u, 0.05, 1, status,
+                                                              &episodes.active);
+    }
+    for (int i = 0; i < x.size(); ++i) {
+      if (episodes.active[static_cast<std::size_t>(i)] == 0) continue;
+      if (std::abs(x(i, 1)) > 8.0) {
+        x(i, 1) = std::clamp(x(i, 1), -8.0, 8.0);
+        if (kinematics == PendulumKinematics::euler) x(i, 0) = start(i, 0) + 0.05 * x(i, 1);
+      }
+    }
+    episodes.end_step(
+        [&](int i) { return status[static_cast<std::size_t>(i)] != nldyn::batch::LaneStatus::ok; },
+        [&](int i) {
+          const double a = PendulumEnv::angle_normalize(start(i, 0) - M_PI);
+          const double thdot = start(i, 1), t = u(i, 0);
+          return -(a * a + 0.1 * (thdot * thdot) + 0.001 * (t * t));
+        },
+        [&](int i) { reset_one(i); }, [&](int i) { final_x.set(i, x.get(i)); });
+  }
+
+  PendulumKinematics kinematics;
+  ReferenceEpisodes episodes;
+  nldyn::batch::BatchModel<nldyn::Pendulum<double>> model;
+  nldyn::batch::BatchStates<2> x, start, final_x;
+  nldyn::batch::BatchStates<1> u;
+  std::vector<nldyn::rl::SeededUniform> rngs;
+  std::vector<nldyn::batch::LaneStatus> status;
+};
+
+// Bit for bit (memcmp: -0.0 against 0.0 or two NaNs would differ too).
+template <class T>
+bool same_bits(const T* a, const T* b, int n) {
+  return std::memcmp(a, b, sizeof(T) * static_cast<std::size_t>(n)) == 0;
+}
+
+// The environment against the reference on every step of a long seeded run: states, rewards
+// and flags, and what `same_rest(env, reference)` compares (step counts, final
+// observations). `draw(i)` gives sub-environment i's action.
+template <int Dim, class Env, class Reference, class Draw, class SameRest>
+void check_against_reference(Env& env, Reference& reference, int steps, Draw draw,
+                             SameRest same_rest) {
+  const int n = env.size();
+  int ends = 0, truncations = 0;
+  for (int step = 0; step < steps; ++step) {
+    std::vector<decltype(draw(0))> actions(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) actions[static_cast<std::size_t>(i)] = draw(i);
+    env.step(actions);
+    reference.step(actions);
+    bool same = true;
+    for (int c = 0; c < Dim; ++c) {
+      same = same && same_bits(env.states().component(c), reference.x.component(c), n);
+    }
+    same = same && same_bits(env.rewards().data(), reference.episodes.rewards.data(), n);
+    same = same && env.terminated() == reference.episodes.terminated;
+    same = same && env.truncated() == reference.episodes.truncated;
+    same = same && same_rest(env, reference);
+    if (!same) {
+      FAIL_CHECK("the environment differs from the reference at step " << step);
+      return;
+    }
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      ends += env.terminated()[k] != 0 || env.truncated()[k] != 0 ? 1 : 0;
+      truncations += env.truncated()[k];
+    }
+  }
+  CHECK(ends > 2 * n);  // episodes ended and restarted many times
+  CHECK(truncations > 0);
+}
+
+// The final observations of the lanes that finished on the last step (same-step mode).
+template <class Env, class Reference, class Observation>
+bool same_final_observations(const Env& env, const Reference& reference,
+                             Observation observation_of) {
+  if (!reference.episodes.same_step) return true;
+  bool same = true;
+  for (int i = 0; i < env.size(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (env.terminated()[k] == 0 && env.truncated()[k] == 0) continue;
+    const auto kept = env.final_observation(i);
+    const auto expected = observation_of(reference.final_x, i);
+    same = same && same_bits(kept.data(), expected.data(), static_cast<int>(kept.size()));
+  }
+  return same;
+}
+}  // namespace
+
+TEST_CASE(
+    "CartPoleEnv: every step is bit for bit the masked batch step and lane-wise bookkeeping") {
+  // 203 sub-environments: not a multiple of any lane width or block, so partial chunks run.
+  for (const int n : {1, 203}) {
+    for (const auto kinematics :
+         {CartPoleKinematics::euler, CartPoleKinematics::semi_implicit_euler,
+          CartPoleKinematics::rk4}) {
+      for (const auto mode : {AutoresetMode::next_step, AutoresetMode::same_step}) {
+        CAPTURE(n, static_cast<int>(kinematics), static_cast<int>(mode));
+        CartPoleEnv::Options options;
+        options.kinematics = kinematics;
+        options.autoreset = mode;
+        options.max_episode_steps = 40;
+        CartPoleEnv env(n, 77, options);
+        ReferenceCartPole reference(n, 77, options);
+        std::mt19937_64 rng(5);
+        // Balancing with random pushes: some episodes fall early, others reach the limit.
+        auto draw = [&](int i) {
+          const State4 s = env.observation(i);
+          return policy(s, rng, 0.4);
+        };
+        check_against_reference<4>(env, reference, n == 1 ? 600 : 300, draw,
+                                   [](const CartPoleEnv& e, const ReferenceCartPole& r) {
+                                     return e.elapsed_steps() == r.episodes.elapsed &&
+                                            same_final_observations(e, r, [](const auto& x, int i) {
+                                              return State4{x(i, 2), x(i, 3), x(i, 0), x(i, 1)};
+                                            });
+                                   });
+      }
+    }
+  }
+}
+
+TEST_CASE(
+    "PendulumEnv: every step is bit for bit the masked batch step and lane-wise bookkeeping") {
+  for (const int n : {1, 203}) {
+    for (const auto kinematics : {PendulumKinematics::euler, PendulumKinematics::rk4}) {
+      for (const auto mode : {AutoresetMode::next_step, AutoresetMode::same_step}) {
+        CAPTURE(n, static_cast<int>(kinematics), static_cast<int>(mode));
+        PendulumEnv::Options options;
+        options.kinematics = kinematics;
+        options.autoreset = mode;
+        options.max_episode_steps = 25;
+        PendulumEnv env(n, 31, options);
+        ReferencePendulum reference(n, 31, options);
+        std::mt19937_64 rng(6);
+        // Torques beyond the clip, and speeds beyond it after a few steps.
+        auto draw = [&](int) { return std::uniform_real_distribution<double>(-3, 3)(rng); };
+        check_against_reference<2>(
+            env, reference, 200, draw, [](const PendulumEnv& e, const ReferencePendulum& r) {
+              return same_final_observations(e, r, [](const auto& x, int i) {
+                const double th = x(i, 0) - M_PI;
+                return std::array<double, 3>{std::cos(th), std::sin(th), x(i, 1)};
+              });
+            });
+      }
+    }
   }
 }

@@ -47,10 +47,18 @@ void store_lanes(const Pack& value, typename Pack::value_type* target, int count
 }
 
 /// The mask of the lanes [0, count) whose `flags` entry is nonzero (all of them when `flags`
-/// is null).
+/// is null). A full chunk whose flags are all set costs W byte tests and no stores.
 template <class Pack>
-typename Pack::batch_bool_type active_lanes(const unsigned char* flags, int count) {
+NLDYN_ALWAYS_INLINE typename Pack::batch_bool_type active_lanes(const unsigned char* flags,
+                                                                int count) {
   using Real = typename Pack::value_type;
+  if (count == static_cast<int>(Pack::size)) {
+    bool all = true;
+    if (flags != nullptr) {
+      for (std::size_t lane = 0; lane < Pack::size; ++lane) all = all & (flags[lane] != 0);
+    }
+    if (all) return typename Pack::batch_bool_type(true);
+  }
   alignas(Pack::arch_type::alignment()) std::array<Real, Pack::size> lanes;
   for (std::size_t lane = 0; lane < Pack::size; ++lane) {
     const bool on = static_cast<int>(lane) < count && (flags == nullptr || flags[lane] != 0);
@@ -81,9 +89,17 @@ NLDYN_ALWAYS_INLINE xsimd::batch_bool<Real, Arch> finite_lanes(const xsimd::batc
   return Pack::load_aligned(flags.data()) != Pack(Real(0));
 }
 
-/// The mask of the lanes [0, count) whose status is ok.
+/// The mask of the lanes [0, count) whose status is ok; a full chunk of ok lanes costs W byte
+/// tests.
 template <class Pack>
-typename Pack::batch_bool_type ok_lanes(const LaneStatus* status, int count) {
+NLDYN_ALWAYS_INLINE typename Pack::batch_bool_type ok_lanes(const LaneStatus* status, int count) {
+  if (count == static_cast<int>(Pack::size)) {
+    bool all = true;
+    for (std::size_t lane = 0; lane < Pack::size; ++lane) {
+      all = all & (status[lane] == LaneStatus::ok);
+    }
+    if (all) return typename Pack::batch_bool_type(true);
+  }
   unsigned char flags[Pack::size] = {};
   for (int lane = 0; lane < count; ++lane) {
     flags[lane] = status[lane] == LaneStatus::ok ? 1 : 0;

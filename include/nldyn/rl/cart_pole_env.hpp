@@ -27,6 +27,7 @@
 /// platform, not numpy's).
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -38,6 +39,7 @@
 #include "nldyn/integrators/tableaus/fixed_step.hpp"
 #include "nldyn/models/cart_pole.hpp"
 #include "nldyn/rl/autoreset_mode.hpp"
+#include "nldyn/rl/lane_blocks.hpp"
 #include "nldyn/rl/seeded_uniform.hpp"
 #include "nldyn/rl/vector_episodes.hpp"
 
@@ -105,20 +107,19 @@ class CartPoleEnv {
         actions.size() == index(size()),
         [] { return std::string(where) + "the number of actions"; },
         static_cast<double>(actions.size()), "the number of environments");
-    bool valid = true;
-    for (const int a : actions) valid = valid && (a == 0 || a == 1);
-    if (!valid) {
+    // One pass sets the forces and finds an invalid action; the forces are scratch, so that
+    // nothing the environment shows has changed when it throws.
+    unsigned invalid = 0;
+    detail::for_each_block(actions.size(), [&](std::size_t first, auto count) {
+      invalid |= forces(count, actions.data() + first, u_.component(0) + first);
+    });
+    if (invalid != 0) {
       for (std::size_t i = 0; i < actions.size(); ++i) {
         nldyn::detail::require(actions[i] == 0 || actions[i] == 1,
                                std::string(where) + "action " + std::to_string(i),
                                static_cast<double>(actions[i]), "0 or 1");
       }
     }
-    double* force = u_.component(0);
-    for (std::size_t i = 0; i < actions.size(); ++i) {
-      force[i] = actions[i] == 1 ? force_magnitude : -force_magnitude;
-    }
-    episodes_.begin_step();
     switch (options_.kinematics) {
       case CartPoleKinematics::euler:
         advance<tableaus::Euler>();
@@ -130,14 +131,10 @@ class CartPoleEnv {
         advance<tableaus::ClassicRungeKutta4>();
         break;
     }
-    const double* theta = x_.component(0);
-    const double* y = x_.component(2);
-    for (std::size_t i = 0; i < terminal_.size(); ++i) {
-      // A non-finite step (never with these parameters) ends the episode too.
-      terminal_[i] = (status_[i] != batch::LaneStatus::ok) | (y[i] < -x_threshold) |
-                     (y[i] > x_threshold) | (theta[i] < -theta_threshold) |
-                     (theta[i] > theta_threshold);
-    }
+    detail::for_each_block(terminal_.size(), [&](std::size_t first, auto count) {
+      terminal_flags(count, status_.data() + first, x_.component(0) + first,
+                     x_.component(2) + first, terminal_.data() + first);
+    });
     episodes_.end_step(
         terminal_, ones_, [&](int i) { reset_one(i); }, [&](int i) { final_.set(i, x_.get(i)); });
   }
@@ -163,11 +160,40 @@ class CartPoleEnv {
 
   template <class Method>
   void advance() {
-    batch::BatchStepper<Method>::step(model_, x_, u_, tau, 1, status_, &episodes_.active());
+    // Unmasked: the lanes not active are reset after the step (VectorEpisodes::active()).
+    batch::BatchStepper<Method>::step(model_, x_, u_, tau, 1, status_);
+  }
+
+  // The forces of the actions [0, count) of a block; nonzero if one of them is not 0 or 1.
+  template <class Count>
+  static NLDYN_ALWAYS_INLINE unsigned forces(Count count, const int* NLDYN_RESTRICT action,
+                                             double* NLDYN_RESTRICT force) {
+    unsigned invalid = 0;
+    for (std::size_t j = 0; j < count; ++j) {
+      invalid |= static_cast<unsigned>(action[j]) > 1u ? 1u : 0u;
+      force[j] = action[j] == 1 ? force_magnitude : -force_magnitude;
+    }
+    return invalid;
+  }
+
+  // The terminal flags of the lanes [0, count) of a block after the physics. A non-finite
+  // step (never with these parameters) ends the episode too.
+  template <class Count>
+  static NLDYN_ALWAYS_INLINE void terminal_flags(Count count,
+                                                 const batch::LaneStatus* NLDYN_RESTRICT status,
+                                                 const double* NLDYN_RESTRICT theta,
+                                                 const double* NLDYN_RESTRICT y,
+                                                 unsigned char* NLDYN_RESTRICT terminal) {
+    for (std::size_t j = 0; j < count; ++j) {
+      const bool out = (status[j] != batch::LaneStatus::ok) | (y[j] < -x_threshold) |
+                       (y[j] > x_threshold) | (theta[j] < -theta_threshold) |
+                       (theta[j] > theta_threshold);
+      terminal[j] = out ? 1 : 0;
+    }
   }
 
   // Gym draws (y, y', theta, theta') in this order.
-  void reset_one(int i) {
+  NLDYN_ALWAYS_INLINE void reset_one(int i) {
     SeededUniform& rng = rngs_[index(i)];
     x_(i, 2) = rng.uniform(-0.05, 0.05);
     x_(i, 3) = rng.uniform(-0.05, 0.05);

@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -32,6 +33,7 @@
 #include "nldyn/integrators/tableaus/fixed_step.hpp"
 #include "nldyn/models/pendulum.hpp"
 #include "nldyn/rl/autoreset_mode.hpp"
+#include "nldyn/rl/lane_blocks.hpp"
 #include "nldyn/rl/seeded_uniform.hpp"
 #include "nldyn/rl/vector_episodes.hpp"
 
@@ -83,7 +85,6 @@ class PendulumEnv {
         x_(environments),
         start_(environments),
         u_(environments),
-        torque_(static_cast<std::size_t>(environments), 0.0),
         final_(environments),
         rngs_(static_cast<std::size_t>(environments)),
         terminal_(static_cast<std::size_t>(environments), 0),
@@ -111,41 +112,37 @@ class PendulumEnv {
         torques.size() == index(size()),
         [] { return std::string(where) + "the number of torques"; },
         static_cast<double>(torques.size()), "the number of environments");
-    for (int i = 0; i < size(); ++i) {
-      const double t = torques[index(i)];
-      nldyn::detail::require(
-          !is_nan(t), [&] { return std::string(where) + "torque " + std::to_string(i); }, t,
-          "a number");
-      torque_[index(i)] = std::clamp(t, -max_torque, max_torque);
-      u_(i, 0) = torque_[index(i)];
-    }
-    start_ = x_;
-    episodes_.begin_step();
-    if (options_.kinematics == PendulumKinematics::euler) {
-      batch::BatchStepper<SemiImplicitEuler>::step(model_, x_, u_, dt, 1, status_,
-                                                   &episodes_.active());
-    } else {
-      batch::BatchStepper<tableaus::ClassicRungeKutta4>::step(model_, x_, u_, dt, 1, status_,
-                                                              &episodes_.active());
-    }
-    const auto& active = episodes_.active();
-    for (int i = 0; i < size(); ++i) {
-      if (active[index(i)] == 0) continue;
-      const double speed = x_(i, 1);
-      if (speed > max_speed || speed < -max_speed) {
-        x_(i, 1) = std::clamp(speed, -max_speed, max_speed);
-        // Gym advances the angle with the clipped speed.
-        if (options_.kinematics == PendulumKinematics::euler) {
-          x_(i, 0) = start_(i, 0) + dt * x_(i, 1);
-        }
+    unsigned not_a_number = 0;
+    detail::for_each_block(torques.size(), [&](std::size_t first, auto count) {
+      not_a_number |= clipped_torques(count, torques.data() + first, u_.component(0) + first);
+    });
+    if (not_a_number != 0) {
+      for (int i = 0; i < size(); ++i) {
+        const double t = torques[index(i)];
+        nldyn::detail::require(
+            !is_nan(t), [&] { return std::string(where) + "torque " + std::to_string(i); }, t,
+            "a number");
       }
     }
+    start_ = x_;
+    const bool euler = options_.kinematics == PendulumKinematics::euler;
+    // Unmasked: the lanes not active are reset after the step (VectorEpisodes::active()).
+    if (euler) {
+      batch::BatchStepper<SemiImplicitEuler>::step(model_, x_, u_, dt, 1, status_);
+    } else {
+      batch::BatchStepper<tableaus::ClassicRungeKutta4>::step(model_, x_, u_, dt, 1, status_);
+    }
+    detail::for_each_block(terminal_.size(), [&](std::size_t first, auto count) {
+      clip_speeds(count, euler, episodes_.active().data() + first, status_.data() + first,
+                  start_.component(0) + first, x_.component(0) + first, x_.component(1) + first,
+                  terminal_.data() + first);
+    });
+    const double* torque = u_.component(0);
     for (int i = 0; i < size(); ++i) {
       const auto k = index(i);
-      terminal_[k] = status_[k] != batch::LaneStatus::ok ? 1 : 0;  // only a non-finite step
       const double th = start_(i, 0) - pi;
       const double thdot = start_(i, 1);
-      const double u = torque_[k];
+      const double u = torque[k];
       const double a = angle_normalize(th);
       reward_[k] = -(a * a + 0.1 * (thdot * thdot) + 0.001 * (u * u));
     }
@@ -173,7 +170,42 @@ class PendulumEnv {
     return {std::cos(th), std::sin(th), x(i, 1)};
   }
 
-  void reset_one(int i) {
+  // The torques [0, count) of a block clipped to [-2, 2]; nonzero if one of them is NaN (tested
+  // on its bits, which -ffast-math cannot fold away).
+  template <class Count>
+  static NLDYN_ALWAYS_INLINE unsigned clipped_torques(Count count,
+                                                      const double* NLDYN_RESTRICT torque,
+                                                      double* NLDYN_RESTRICT clipped) {
+    unsigned not_a_number = 0;
+    for (std::size_t j = 0; j < count; ++j) {
+      not_a_number |= is_nan(torque[j]) ? 1u : 0u;
+      clipped[j] = std::clamp(torque[j], -max_torque, max_torque);
+    }
+    return not_a_number;
+  }
+
+  // After the physics, the lanes [0, count) of a block: the speed of a stepped lane clipped to
+  // [-8, 8] and, in gym's update, the angle advanced with the clipped speed; the terminal flag
+  // (only a non-finite step).
+  template <class Count>
+  static NLDYN_ALWAYS_INLINE void clip_speeds(Count count, bool euler,
+                                              const unsigned char* NLDYN_RESTRICT active,
+                                              const batch::LaneStatus* NLDYN_RESTRICT status,
+                                              const double* NLDYN_RESTRICT start_angle,
+                                              double* NLDYN_RESTRICT angle,
+                                              double* NLDYN_RESTRICT speed,
+                                              unsigned char* NLDYN_RESTRICT terminal) {
+    for (std::size_t j = 0; j < count; ++j) {
+      const double v = speed[j];
+      const bool clip = (active[j] != 0) & ((v > max_speed) | (v < -max_speed));
+      const double limited = std::clamp(v, -max_speed, max_speed);
+      speed[j] = clip ? limited : v;
+      if (euler) angle[j] = clip ? start_angle[j] + dt * limited : angle[j];
+      terminal[j] = status[j] != batch::LaneStatus::ok ? 1 : 0;
+    }
+  }
+
+  NLDYN_ALWAYS_INLINE void reset_one(int i) {
     SeededUniform& rng = rngs_[index(i)];
     x_(i, 0) = rng.uniform(-pi, pi) + pi;
     x_(i, 1) = rng.uniform(-1.0, 1.0);
@@ -186,7 +218,6 @@ class PendulumEnv {
   batch::BatchStates<2> x_;
   batch::BatchStates<2> start_;
   batch::BatchStates<1> u_;
-  std::vector<double> torque_;
   batch::BatchStates<2> final_;
   std::vector<SeededUniform> rngs_;
   std::vector<batch::LaneStatus> status_;

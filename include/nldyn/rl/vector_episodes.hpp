@@ -8,10 +8,13 @@
 /// the autoreset (AutoresetMode).
 
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "nldyn/core/errors.hpp"
 #include "nldyn/rl/autoreset_mode.hpp"
+#include "nldyn/rl/lane_blocks.hpp"
 
 namespace nldyn::rl {
 
@@ -23,12 +26,10 @@ class VectorEpisodes {
       : mode_(mode),
         max_steps_(max_episode_steps),
         elapsed_(size(environments), 0),
-        pending_(size(environments), 0),
         active_(size(environments), 1),
         rewards_(size(environments), 0.0),
         terminated_(size(environments), 0),
-        truncated_(size(environments), 0),
-        due_(size(environments), 0) {
+        truncated_(size(environments), 0) {
     nldyn::detail::require(max_episode_steps >= 1, "nldyn::rl: max_episode_steps",
                            static_cast<double>(max_episode_steps), ">= 1");
   }
@@ -39,58 +40,50 @@ class VectorEpisodes {
   void restart() {
     for (std::size_t i = 0; i < elapsed_.size(); ++i) {
       elapsed_[i] = 0;
-      pending_[i] = 0;
+      active_[i] = 1;
       rewards_[i] = 0;
       terminated_[i] = 0;
       truncated_[i] = 0;
     }
   }
 
-  /// Before the physics of a step: which sub-environments are stepped (`active()`): all but
-  /// those whose episode ended on the previous step in the next-step mode.
-  void begin_step() {
-    for (std::size_t i = 0; i < active_.size(); ++i) active_[i] = pending_[i] != 0 ? 0 : 1;
-  }
-
-  /// Nonzero for the sub-environments this step advances (after begin_step).
+  /// Nonzero for the sub-environments the next step advances: all but those whose episode
+  /// ended on the last step in the next-step mode (that step resets them instead). end_step
+  /// resets the others after the physics, which overwrites their states and statuses: an
+  /// environment may therefore step every sub-environment, masked or not, with the same
+  /// result (the unmasked batch step costs less).
   const std::vector<unsigned char>& active() const { return active_; }
 
-  /// After the physics: for every sub-environment that was stepped, records `reward[i]`,
-  /// `terminal[i]` (nonzero: the episode ended in a terminal state) and the time limit;
-  /// resets `reset(i)` the ones whose reset is due (those that were not stepped in the
-  /// next-step mode, with reward 0 and no flags; those whose episode ends now in the
-  /// same-step mode, after `save_final(i)`). The flags are computed in plain loops over the
-  /// arrays, which compilers vectorise; only the resets go one by one.
+  /// After the physics: for every sub-environment that was stepped (`active()`), records
+  /// `reward[i]`, `terminal[i]` (nonzero: the episode ended in a terminal state) and the time
+  /// limit; resets `reset(i)` the ones whose reset is due, in increasing i (those that were
+  /// not stepped in the next-step mode, with reward 0 and no flags; those whose episode ends
+  /// now in the same-step mode, after `save_final(i)`). The flags are computed in blocks
+  /// (lane_blocks.hpp) that compilers vectorise, each block's resets right after its flags.
   template <class Reset, class SaveFinal>
   void end_step(const std::vector<unsigned char>& terminal, const std::vector<double>& reward,
                 Reset&& reset, SaveFinal&& save_final) {
-    const std::size_t n = elapsed_.size();
     const bool same_step = mode_ == AutoresetMode::same_step;
-    std::size_t resets = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const bool stepped = active_[i] != 0;
-      const int elapsed = stepped ? elapsed_[i] + 1 : 0;
-      const bool ended = stepped && terminal[i] != 0;
-      const bool limited = stepped && elapsed >= max_steps_;
-      const bool done = ended || limited;
-      elapsed_[i] = elapsed;
-      terminated_[i] = ended ? 1 : 0;
-      truncated_[i] = limited ? 1 : 0;
-      rewards_[i] = stepped ? reward[i] : 0.0;
-      pending_[i] = done && !same_step ? 1 : 0;
-      // The indices to reset, gathered without a branch: the next-step mode resets the ones
-      // not stepped, the same-step mode the ones that finish now.
-      due_[resets] = static_cast<int>(i);
-      resets += (same_step ? done : !stepped) ? 1 : 0;
-    }
-    for (std::size_t r = 0; r < resets; ++r) {
-      const int i = due_[r];
-      if (same_step) {
-        save_final(i);
-        elapsed_[static_cast<std::size_t>(i)] = 0;
+    detail::for_each_block(elapsed_.size(), [&](std::size_t first, auto count) {
+      unsigned char due[detail::block_length];
+      reward_block(count, active_.data() + first, reward.data() + first, rewards_.data() + first);
+      flag_block(count, same_step, max_steps_, terminal.data() + first, active_.data() + first,
+                 elapsed_.data() + first, terminated_.data() + first, truncated_.data() + first,
+                 due);
+      // The block's due lanes first, then their resets in a loop without data-dependent
+      // branches, so that the resets' loads (generators out of cache) overlap.
+      int lanes[detail::block_length];
+      std::size_t resets = 0;
+      detail::for_each_set_flag(
+          count, due, [&](std::size_t j) { lanes[resets++] = static_cast<int>(first + j); });
+      for (std::size_t r = 0; r < resets; ++r) {
+        if (same_step) {
+          save_final(lanes[r]);
+          elapsed_[static_cast<std::size_t>(lanes[r])] = 0;
+        }
+        reset(lanes[r]);
       }
-      reset(i);
-    }
+    });
   }
 
   /// The reward of the last step, per sub-environment.
@@ -111,15 +104,56 @@ class VectorEpisodes {
     return static_cast<std::size_t>(environments);
   }
 
+  // The rewards of the lanes [0, count) of one block: reward[j] where the lane was stepped,
+  // +0 elsewhere (the bits masked, which every compiler vectorises).
+  template <class Count>
+  static NLDYN_ALWAYS_INLINE void reward_block(Count count,
+                                               const unsigned char* NLDYN_RESTRICT active,
+                                               const double* NLDYN_RESTRICT reward,
+                                               double* NLDYN_RESTRICT rewards) {
+    for (std::size_t j = 0; j < count; ++j) {
+      std::uint64_t bits;
+      std::memcpy(&bits, reward + j, sizeof bits);
+      bits &= std::uint64_t{0} - (active[j] != 0 ? 1u : 0u);
+      std::memcpy(rewards + j, &bits, sizeof bits);
+    }
+  }
+
+  // The flags of the lanes [0, count) of one block, without a branch (g++ vectorises the loop
+  // in this form only); due[j] is set where the reset is due: the next-step mode resets the
+  // lanes not stepped, the same-step mode the ones that finish now. `active` becomes the
+  // lanes the next step advances.
+  template <class Count>
+  static NLDYN_ALWAYS_INLINE void flag_block(Count count, bool same_step, int max_steps,
+                                             const unsigned char* NLDYN_RESTRICT terminal,
+                                             unsigned char* NLDYN_RESTRICT active,
+                                             int* NLDYN_RESTRICT elapsed,
+                                             unsigned char* NLDYN_RESTRICT terminated,
+                                             unsigned char* NLDYN_RESTRICT truncated,
+                                             unsigned char* NLDYN_RESTRICT due) {
+    const bool same = same_step;
+    const bool next = !same_step;
+    for (std::size_t j = 0; j < count; ++j) {
+      const bool stepped = active[j] != 0;
+      const int steps = stepped ? elapsed[j] + 1 : 0;
+      const bool ended = stepped & (terminal[j] != 0);
+      const bool limited = stepped & (steps >= max_steps);
+      const bool done = ended | limited;
+      elapsed[j] = steps;
+      terminated[j] = ended;
+      truncated[j] = limited;
+      active[j] = !(done & next);
+      due[j] = (done & same) | (!stepped & next);
+    }
+  }
+
   AutoresetMode mode_;
   int max_steps_;
   std::vector<int> elapsed_;
-  std::vector<unsigned char> pending_;
   std::vector<unsigned char> active_;
   std::vector<double> rewards_;
   std::vector<unsigned char> terminated_;
   std::vector<unsigned char> truncated_;
-  std::vector<int> due_;  // scratch: the sub-environments end_step resets
 };
 
 }  // namespace nldyn::rl

@@ -82,8 +82,7 @@ class CartPoleEnv {
         u_(environments),
         final_(environments),
         rngs_(static_cast<std::size_t>(environments)),
-        terminal_(static_cast<std::size_t>(environments), 0),
-        ones_(static_cast<std::size_t>(environments), 1.0) {
+        terminal_(static_cast<std::size_t>(environments), 0) {
     reset(seed);
   }
   CartPoleEnv(int environments, std::uint64_t seed) : CartPoleEnv(environments, seed, Options{}) {}
@@ -136,7 +135,7 @@ class CartPoleEnv {
                      x_.component(2) + first, terminal_.data() + first);
     });
     episodes_.end_step(
-        terminal_, ones_, [&](int i) { reset_one(i); }, [&](int i) { final_.set(i, x_.get(i)); });
+        terminal_, 1.0, [&](int i) { reset_one(i); }, [&](int i) { final_.set(i, x_.get(i)); });
   }
 
   /// Gym's observation (y, y', theta, theta') of sub-environment i.
@@ -211,7 +210,6 @@ class CartPoleEnv {
   std::vector<SeededUniform> rngs_;
   std::vector<batch::LaneStatus> status_;
   std::vector<unsigned char> terminal_;  // scratch: the terminal flags of a step
-  std::vector<double> ones_;             // the reward of every step
 };
 
 }  // namespace nldyn::rl

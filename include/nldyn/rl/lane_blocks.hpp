@@ -39,31 +39,37 @@ NLDYN_ALWAYS_INLINE void for_each_block(std::size_t n, Body&& body) {
   if (first < n) body(first, n - first);
 }
 
-/// Calls visit(j) for every j < count with flags[j] nonzero, in increasing j. Eight flags are
-/// tested at once (as one word), so that a block with few set flags costs few branches.
-template <class Count, class Visit>
-NLDYN_ALWAYS_INLINE void for_each_set_flag(Count count, const unsigned char* flags, Visit&& visit) {
+/// The flags [0, count) of a block (each 0 or 1) as the bits of a word, flag j in bit j.
+template <class Count>
+NLDYN_ALWAYS_INLINE std::uint64_t flag_bits(Count count, const unsigned char* flags) {
+  static_assert(block_length == 64, "a block's flags fill one 64-bit word");
+  std::uint64_t bits = 0;
   std::size_t j = 0;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  // Eight flags at a time: flag k is bit 8k of the word read, and the product moves bit 8k to
+  // bit 56 + k without carries (its partial products fall on distinct bits).
   for (; count - j >= 8; j += 8) {
     std::uint64_t word;
     std::memcpy(&word, flags + j, sizeof word);
-    if (word == 0) continue;
-#if defined(__GNUC__) && defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-    // Flag j + k is byte k of the word, bits 8k to 8k + 7: the lowest set bit is the first set
-    // flag's; clearing that flag's byte leaves the later ones.
-    do {
-      const int bit = __builtin_ctzll(word);
-      visit(j + static_cast<std::size_t>(bit / 8));
-      word &= ~(std::uint64_t{0xff} << (bit / 8 * 8));
-    } while (word != 0);
-#else
-    for (std::size_t k = 0; k < 8; ++k) {
-      if (flags[j + k] != 0) visit(j + k);
-    }
-#endif
+    bits |= ((word * 0x0102040810204080ull) >> 56) << j;
   }
-  for (; j < count; ++j) {
-    if (flags[j] != 0) visit(j);
+#endif
+  for (; j < count; ++j) bits |= static_cast<std::uint64_t>(flags[j] != 0) << j;
+  return bits;
+}
+
+/// Calls visit(j) for every set bit j of `word`, lowest first.
+template <class Visit>
+NLDYN_ALWAYS_INLINE void for_each_set_bit(std::uint64_t word, Visit&& visit) {
+  while (word != 0) {
+#if defined(__GNUC__) || defined(__clang__)
+    const int j = __builtin_ctzll(word);
+#else
+    int j = 0;
+    while (((word >> j) & 1u) == 0) ++j;
+#endif
+    visit(static_cast<std::size_t>(j));
+    word &= word - 1;
   }
 }
 

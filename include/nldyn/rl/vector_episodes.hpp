@@ -63,27 +63,25 @@ class VectorEpisodes {
   template <class Reset, class SaveFinal>
   void end_step(const std::vector<unsigned char>& terminal, const std::vector<double>& reward,
                 Reset&& reset, SaveFinal&& save_final) {
-    const bool same_step = mode_ == AutoresetMode::same_step;
-    detail::for_each_block(elapsed_.size(), [&](std::size_t first, auto count) {
-      unsigned char due[detail::block_length];
-      reward_block(count, active_.data() + first, reward.data() + first, rewards_.data() + first);
-      flag_block(count, same_step, max_steps_, terminal.data() + first, active_.data() + first,
-                 elapsed_.data() + first, terminated_.data() + first, truncated_.data() + first,
-                 due);
-      // The block's due lanes first, then their resets in a loop without data-dependent
-      // branches, so that the resets' loads (generators out of cache) overlap.
-      int lanes[detail::block_length];
-      std::size_t resets = 0;
-      detail::for_each_set_flag(
-          count, due, [&](std::size_t j) { lanes[resets++] = static_cast<int>(first + j); });
-      for (std::size_t r = 0; r < resets; ++r) {
-        if (same_step) {
-          save_final(lanes[r]);
-          elapsed_[static_cast<std::size_t>(lanes[r])] = 0;
-        }
-        reset(lanes[r]);
-      }
-    });
+    end_blocks(
+        terminal,
+        [&](std::size_t first, auto count) {
+          reward_block(count, active_.data() + first, reward.data() + first,
+                       rewards_.data() + first);
+        },
+        reset, save_final);
+  }
+
+  /// end_step with the same reward for every sub-environment stepped.
+  template <class Reset, class SaveFinal>
+  void end_step(const std::vector<unsigned char>& terminal, double reward, Reset&& reset,
+                SaveFinal&& save_final) {
+    end_blocks(
+        terminal,
+        [&](std::size_t first, auto count) {
+          constant_reward_block(count, reward, active_.data() + first, rewards_.data() + first);
+        },
+        reset, save_final);
   }
 
   /// The reward of the last step, per sub-environment.
@@ -102,6 +100,43 @@ class VectorEpisodes {
     nldyn::detail::require(environments >= 1, "nldyn::rl: the number of environments",
                            static_cast<double>(environments), ">= 1");
     return static_cast<std::size_t>(environments);
+  }
+
+  // end_step, the rewards of a block from rewards(first, count).
+  template <class Rewards, class Reset, class SaveFinal>
+  void end_blocks(const std::vector<unsigned char>& terminal, Rewards&& rewards, Reset& reset,
+                  SaveFinal& save_final) {
+    const bool same_step = mode_ == AutoresetMode::same_step;
+    detail::for_each_block(elapsed_.size(), [&](std::size_t first, auto count) {
+      unsigned char due[detail::block_length];
+      rewards(first, count);
+      flag_block(count, same_step, max_steps_, terminal.data() + first, active_.data() + first,
+                 elapsed_.data() + first, terminated_.data() + first, truncated_.data() + first,
+                 due);
+      // The block's due lanes first, then their resets in a loop without data-dependent
+      // branches, so that the resets' loads (generators out of cache) overlap.
+      int lanes[detail::block_length];
+      std::size_t resets = 0;
+      detail::for_each_set_bit(detail::flag_bits(count, due), [&](std::size_t j) {
+        lanes[resets++] = static_cast<int>(first + j);
+      });
+      for (std::size_t r = 0; r < resets; ++r) {
+        if (same_step) {
+          save_final(lanes[r]);
+          elapsed_[static_cast<std::size_t>(lanes[r])] = 0;
+        }
+        reset(lanes[r]);
+      }
+    });
+  }
+
+  // The rewards of the lanes [0, count) of a block: `reward` where the lane was stepped, +0
+  // elsewhere.
+  template <class Count>
+  static NLDYN_ALWAYS_INLINE void constant_reward_block(Count count, double reward,
+                                                        const unsigned char* NLDYN_RESTRICT active,
+                                                        double* NLDYN_RESTRICT rewards) {
+    for (std::size_t j = 0; j < count; ++j) rewards[j] = active[j] != 0 ? reward : 0.0;
   }
 
   // The rewards of the lanes [0, count) of one block: reward[j] where the lane was stepped,

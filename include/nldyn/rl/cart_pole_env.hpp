@@ -135,7 +135,8 @@ class CartPoleEnv {
                      x_.component(2) + first, terminal_.data() + first);
     });
     episodes_.end_step(
-        terminal_, 1.0, [&](int i) { reset_one(i); }, [&](int i) { final_.set(i, x_.get(i)); });
+        terminal_, 1.0, [&](int i) { reset_one(i); }, [&](int i) { final_.set(i, x_.get(i)); },
+        [&](int i) { detail::prefetch(&rngs_[index(i)]); });
   }
 
   /// Gym's observation (y, y', theta, theta') of sub-environment i.

@@ -29,6 +29,19 @@ inline constexpr std::size_t block_length = 64;
 /// A full block's length as a constant of the type.
 using FullBlock = std::integral_constant<std::size_t, block_length>;
 
+/// How many resets ahead an environment's memory is asked for (VectorEpisodes::end_step).
+inline constexpr std::size_t prefetch_distance = 16;
+
+/// Asks for the cache line at `address` to be loaded (a hint; nothing where the compiler has
+/// no such builtin).
+inline void prefetch(const void* address) {
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(address);
+#else
+  (void)address;
+#endif
+}
+
 /// Calls body(first, count) for consecutive blocks [first, first + count) that cover [0, n),
 /// in order: count is a `FullBlock` for every full block and a std::size_t below
 /// block_length for the last one, if [0, n) does not end on a full block.

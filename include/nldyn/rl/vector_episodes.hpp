@@ -21,6 +21,11 @@ namespace nldyn::rl {
 /// The episodes of N sub-environments.
 class VectorEpisodes {
  public:
+  /// The default `prefetch` of end_step: nothing.
+  struct NoPrefetch {
+    void operator()(int /*i*/) const {}
+  };
+
   /// Throws std::invalid_argument unless N >= 1 and max_episode_steps >= 1.
   VectorEpisodes(int environments, AutoresetMode mode, int max_episode_steps)
       : mode_(mode),
@@ -29,7 +34,8 @@ class VectorEpisodes {
         active_(size(environments), 1),
         rewards_(size(environments), 0.0),
         terminated_(size(environments), 0),
-        truncated_(size(environments), 0) {
+        truncated_(size(environments), 0),
+        due_(size(environments), 0) {
     nldyn::detail::require(max_episode_steps >= 1, "nldyn::rl: max_episode_steps",
                            static_cast<double>(max_episode_steps), ">= 1");
   }
@@ -59,29 +65,29 @@ class VectorEpisodes {
   /// limit; resets `reset(i)` the ones whose reset is due, in increasing i (those that were
   /// not stepped in the next-step mode, with reward 0 and no flags; those whose episode ends
   /// now in the same-step mode, after `save_final(i)`). The flags are computed in blocks
-  /// (lane_blocks.hpp) that compilers vectorise, each block's resets right after its flags.
-  template <class Reset, class SaveFinal>
+  /// (lane_blocks.hpp) that compilers vectorise; the resets follow in one loop.
+  template <class Reset, class SaveFinal, class Prefetch = NoPrefetch>
   void end_step(const std::vector<unsigned char>& terminal, const std::vector<double>& reward,
-                Reset&& reset, SaveFinal&& save_final) {
+                Reset&& reset, SaveFinal&& save_final, Prefetch&& prefetch = Prefetch{}) {
     end_blocks(
         terminal,
         [&](std::size_t first, auto count) {
           reward_block(count, active_.data() + first, reward.data() + first,
                        rewards_.data() + first);
         },
-        reset, save_final);
+        reset, save_final, prefetch);
   }
 
   /// end_step with the same reward for every sub-environment stepped.
-  template <class Reset, class SaveFinal>
+  template <class Reset, class SaveFinal, class Prefetch = NoPrefetch>
   void end_step(const std::vector<unsigned char>& terminal, double reward, Reset&& reset,
-                SaveFinal&& save_final) {
+                SaveFinal&& save_final, Prefetch&& prefetch = Prefetch{}) {
     end_blocks(
         terminal,
         [&](std::size_t first, auto count) {
           constant_reward_block(count, reward, active_.data() + first, rewards_.data() + first);
         },
-        reset, save_final);
+        reset, save_final, prefetch);
   }
 
   /// The reward of the last step, per sub-environment.
@@ -103,31 +109,35 @@ class VectorEpisodes {
   }
 
   // end_step, the rewards of a block from rewards(first, count).
-  template <class Rewards, class Reset, class SaveFinal>
+  template <class Rewards, class Reset, class SaveFinal, class Prefetch>
   void end_blocks(const std::vector<unsigned char>& terminal, Rewards&& rewards, Reset& reset,
-                  SaveFinal& save_final) {
+                  SaveFinal& save_final, Prefetch& prefetch) {
     const bool same_step = mode_ == AutoresetMode::same_step;
+    std::size_t resets = 0;
     detail::for_each_block(elapsed_.size(), [&](std::size_t first, auto count) {
       unsigned char due[detail::block_length];
       rewards(first, count);
-      flag_block(count, same_step, max_steps_, terminal.data() + first, active_.data() + first,
-                 elapsed_.data() + first, terminated_.data() + first, truncated_.data() + first,
-                 due);
-      // The block's due lanes first, then their resets in a loop without data-dependent
-      // branches, so that the resets' loads (generators out of cache) overlap.
-      int lanes[detail::block_length];
-      std::size_t resets = 0;
-      detail::for_each_set_bit(detail::flag_bits(count, due), [&](std::size_t j) {
-        lanes[resets++] = static_cast<int>(first + j);
-      });
-      for (std::size_t r = 0; r < resets; ++r) {
-        if (same_step) {
-          save_final(lanes[r]);
-          elapsed_[static_cast<std::size_t>(lanes[r])] = 0;
-        }
-        reset(lanes[r]);
+      if (same_step) {
+        flag_block<true>(count, max_steps_, terminal.data() + first, active_.data() + first,
+                         elapsed_.data() + first, terminated_.data() + first,
+                         truncated_.data() + first, due);
+      } else {
+        flag_block<false>(count, max_steps_, terminal.data() + first, active_.data() + first,
+                          elapsed_.data() + first, terminated_.data() + first,
+                          truncated_.data() + first, due);
       }
+      detail::for_each_set_bit(detail::flag_bits(count, due), [&](std::size_t j) {
+        due_[resets++] = static_cast<int>(first + j);
+      });
     });
+    // The resets after every block's flags, in one loop without data-dependent branches, so
+    // that consecutive resets overlap (their generators' states are mostly out of cache).
+    for (std::size_t r = 0; r < resets; ++r) {
+      if (r + detail::prefetch_distance < resets) prefetch(due_[r + detail::prefetch_distance]);
+      const int i = due_[r];
+      if (same_step) save_final(i);
+      reset(i);
+    }
   }
 
   // The rewards of the lanes [0, count) of a block: `reward` where the lane was stepped, +0
@@ -154,31 +164,34 @@ class VectorEpisodes {
     }
   }
 
-  // The flags of the lanes [0, count) of one block, without a branch (g++ vectorises the loop
-  // in this form only); due[j] is set where the reset is due: the next-step mode resets the
-  // lanes not stepped, the same-step mode the ones that finish now. `active` becomes the
-  // lanes the next step advances.
-  template <class Count>
-  static NLDYN_ALWAYS_INLINE void flag_block(Count count, bool same_step, int max_steps,
+  // The flags of the lanes [0, count) of one block, without a branch, in 0/1 bytes (g++
+  // vectorises the loop in this form); due[j] is set where the reset is due: the next-step
+  // mode resets the lanes not stepped, the same-step mode the ones that finish now (their
+  // step count restarts at 0). `active` becomes the lanes the next step advances.
+  template <bool SameStep, class Count>
+  static NLDYN_ALWAYS_INLINE void flag_block(Count count, int max_steps,
                                              const unsigned char* NLDYN_RESTRICT terminal,
                                              unsigned char* NLDYN_RESTRICT active,
                                              int* NLDYN_RESTRICT elapsed,
                                              unsigned char* NLDYN_RESTRICT terminated,
                                              unsigned char* NLDYN_RESTRICT truncated,
                                              unsigned char* NLDYN_RESTRICT due) {
-    const bool same = same_step;
-    const bool next = !same_step;
     for (std::size_t j = 0; j < count; ++j) {
-      const bool stepped = active[j] != 0;
-      const int steps = stepped ? elapsed[j] + 1 : 0;
-      const bool ended = stepped & (terminal[j] != 0);
-      const bool limited = stepped & (steps >= max_steps);
-      const bool done = ended | limited;
-      elapsed[j] = steps;
+      const unsigned char stepped = active[j] != 0 ? 1 : 0;
+      const int steps = (elapsed[j] + 1) * stepped;
+      const unsigned char ended = stepped & (terminal[j] != 0 ? 1 : 0);
+      const unsigned char limited = stepped & (steps >= max_steps ? 1 : 0);
+      const unsigned char done = ended | limited;
       terminated[j] = ended;
       truncated[j] = limited;
-      active[j] = !(done & next);
-      due[j] = (done & same) | (!stepped & next);
+      if constexpr (SameStep) {
+        elapsed[j] = done != 0 ? 0 : steps;
+        due[j] = done;
+      } else {
+        elapsed[j] = steps;
+        active[j] = done ^ 1;
+        due[j] = stepped ^ 1;
+      }
     }
   }
 
@@ -189,6 +202,7 @@ class VectorEpisodes {
   std::vector<double> rewards_;
   std::vector<unsigned char> terminated_;
   std::vector<unsigned char> truncated_;
+  std::vector<int> due_;  // scratch: the sub-environments end_step resets
 };
 
 }  // namespace nldyn::rl

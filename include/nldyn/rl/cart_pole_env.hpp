@@ -135,7 +135,7 @@ class CartPoleEnv {
                      x_.component(2) + first, terminal_.data() + first);
     });
     episodes_.end_step(
-        terminal_, 1.0, [&](int i) { reset_one(i); }, [&](int i) { final_.set(i, x_.get(i)); },
+        terminal_, 1.0, ResetOne{this}, [&](int i) { final_.set(i, x_.get(i)); },
         [&](int i) { detail::prefetch(&rngs_[index(i)]); });
   }
 
@@ -191,6 +191,13 @@ class CartPoleEnv {
       terminal[j] = out ? 1 : 0;
     }
   }
+
+  // reset_one as a callable that compilers inline into end_step (clang does not inline the
+  // call of a lambda there).
+  struct ResetOne {
+    CartPoleEnv* env;
+    NLDYN_ALWAYS_INLINE void operator()(int i) const { env->reset_one(i); }
+  };
 
   // Gym draws (y, y', theta, theta') in this order.
   NLDYN_ALWAYS_INLINE void reset_one(int i) {

@@ -147,7 +147,8 @@ class PendulumEnv {
       reward_[k] = -(a * a + 0.1 * (thdot * thdot) + 0.001 * (u * u));
     }
     episodes_.end_step(
-        terminal_, reward_, [&](int i) { reset_one(i); }, [&](int i) { final_.set(i, x_.get(i)); });
+        terminal_, reward_, ResetOne{this}, [&](int i) { final_.set(i, x_.get(i)); },
+        [&](int i) { detail::prefetch(&rngs_[index(i)]); });
   }
 
   /// Gym's observation (cos th, sin th, thdot) of sub-environment i.
@@ -204,6 +205,13 @@ class PendulumEnv {
       terminal[j] = status[j] != batch::LaneStatus::ok ? 1 : 0;
     }
   }
+
+  // reset_one as a callable that compilers inline into end_step (clang does not inline the
+  // call of a lambda there).
+  struct ResetOne {
+    PendulumEnv* env;
+    NLDYN_ALWAYS_INLINE void operator()(int i) const { env->reset_one(i); }
+  };
 
   NLDYN_ALWAYS_INLINE void reset_one(int i) {
     SeededUniform& rng = rngs_[index(i)];

@@ -35,6 +35,7 @@ class VectorEpisodes {
         rewards_(size(environments), 0.0),
         terminated_(size(environments), 0),
         truncated_(size(environments), 0),
+        due_flags_(size(environments), 0),
         due_(size(environments), 0) {
     nldyn::detail::require(max_episode_steps >= 1, "nldyn::rl: max_episode_steps",
                            static_cast<double>(max_episode_steps), ">= 1");
@@ -113,22 +114,25 @@ class VectorEpisodes {
   void end_blocks(const std::vector<unsigned char>& terminal, Rewards&& rewards, Reset& reset,
                   SaveFinal& save_final, Prefetch& prefetch) {
     const bool same_step = mode_ == AutoresetMode::same_step;
-    std::size_t resets = 0;
+    // Every block's flags first, then the due flags read back as words (not right after the
+    // byte stores, which would stall their forwarding).
     detail::for_each_block(elapsed_.size(), [&](std::size_t first, auto count) {
-      unsigned char due[detail::block_length];
       rewards(first, count);
       if (same_step) {
         flag_block<true>(count, max_steps_, terminal.data() + first, active_.data() + first,
                          elapsed_.data() + first, terminated_.data() + first,
-                         truncated_.data() + first, due);
+                         truncated_.data() + first, due_flags_.data() + first);
       } else {
         flag_block<false>(count, max_steps_, terminal.data() + first, active_.data() + first,
                           elapsed_.data() + first, terminated_.data() + first,
-                          truncated_.data() + first, due);
+                          truncated_.data() + first, due_flags_.data() + first);
       }
-      detail::for_each_set_bit(detail::flag_bits(count, due), [&](std::size_t j) {
-        due_[resets++] = static_cast<int>(first + j);
-      });
+    });
+    std::size_t resets = 0;
+    detail::for_each_block(elapsed_.size(), [&](std::size_t first, auto count) {
+      detail::for_each_set_bit(
+          detail::flag_bits(count, due_flags_.data() + first),
+          [&](std::size_t j) { due_[resets++] = static_cast<int>(first + j); });
     });
     // The resets after every block's flags, in one loop without data-dependent branches, so
     // that consecutive resets overlap (their generators' states are mostly out of cache).
@@ -202,7 +206,8 @@ class VectorEpisodes {
   std::vector<double> rewards_;
   std::vector<unsigned char> terminated_;
   std::vector<unsigned char> truncated_;
-  std::vector<int> due_;  // scratch: the sub-environments end_step resets
+  std::vector<unsigned char> due_flags_;  // scratch: nonzero where end_step resets
+  std::vector<int> due_;                  // scratch: the sub-environments end_step resets
 };
 
 }  // namespace nldyn::rl

@@ -154,7 +154,7 @@ class VectorEpisodes {
   }
 
   // The rewards of the lanes [0, count) of one block: reward[j] where the lane was stepped,
-  // +0 elsewhere (the bits masked, which every compiler vectorises).
+  // +0 elsewhere (the bits masked: g++ -O2 vectorises this form, not a select).
   template <class Count>
   static NLDYN_ALWAYS_INLINE void reward_block(Count count,
                                                const unsigned char* NLDYN_RESTRICT active,

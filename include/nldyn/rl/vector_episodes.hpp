@@ -8,26 +8,34 @@
 /// the autoreset (AutoresetMode).
 
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "nldyn/core/errors.hpp"
 #include "nldyn/rl/autoreset_mode.hpp"
+#include "nldyn/rl/lane_blocks.hpp"
 
 namespace nldyn::rl {
 
 /// The episodes of N sub-environments.
 class VectorEpisodes {
  public:
+  /// The default `prefetch` of end_step: nothing.
+  struct NoPrefetch {
+    void operator()(int /*i*/) const {}
+  };
+
   /// Throws std::invalid_argument unless N >= 1 and max_episode_steps >= 1.
   VectorEpisodes(int environments, AutoresetMode mode, int max_episode_steps)
       : mode_(mode),
         max_steps_(max_episode_steps),
         elapsed_(size(environments), 0),
-        pending_(size(environments), 0),
         active_(size(environments), 1),
         rewards_(size(environments), 0.0),
         terminated_(size(environments), 0),
         truncated_(size(environments), 0),
+        due_flags_(size(environments), 0),
         due_(size(environments), 0) {
     nldyn::detail::require(max_episode_steps >= 1, "nldyn::rl: max_episode_steps",
                            static_cast<double>(max_episode_steps), ">= 1");
@@ -39,58 +47,48 @@ class VectorEpisodes {
   void restart() {
     for (std::size_t i = 0; i < elapsed_.size(); ++i) {
       elapsed_[i] = 0;
-      pending_[i] = 0;
+      active_[i] = 1;
       rewards_[i] = 0;
       terminated_[i] = 0;
       truncated_[i] = 0;
     }
   }
 
-  /// Before the physics of a step: which sub-environments are stepped (`active()`): all but
-  /// those whose episode ended on the previous step in the next-step mode.
-  void begin_step() {
-    for (std::size_t i = 0; i < active_.size(); ++i) active_[i] = pending_[i] != 0 ? 0 : 1;
-  }
-
-  /// Nonzero for the sub-environments this step advances (after begin_step).
+  /// Nonzero for the sub-environments the next step advances: all but those whose episode
+  /// ended on the last step in the next-step mode (that step resets them instead). end_step
+  /// resets the others after the physics, which overwrites their states and statuses: an
+  /// environment may therefore step every sub-environment, masked or not, with the same
+  /// result (the unmasked batch step costs less).
   const std::vector<unsigned char>& active() const { return active_; }
 
-  /// After the physics: for every sub-environment that was stepped, records `reward[i]`,
-  /// `terminal[i]` (nonzero: the episode ended in a terminal state) and the time limit;
-  /// resets `reset(i)` the ones whose reset is due (those that were not stepped in the
-  /// next-step mode, with reward 0 and no flags; those whose episode ends now in the
-  /// same-step mode, after `save_final(i)`). The flags are computed in plain loops over the
-  /// arrays, which compilers vectorise; only the resets go one by one.
-  template <class Reset, class SaveFinal>
+  /// After the physics: for every sub-environment that was stepped (`active()`), records
+  /// `reward[i]`, `terminal[i]` (nonzero: the episode ended in a terminal state) and the time
+  /// limit; resets `reset(i)` the ones whose reset is due, in increasing i (those that were
+  /// not stepped in the next-step mode, with reward 0 and no flags; those whose episode ends
+  /// now in the same-step mode, after `save_final(i)`). The flags are computed in blocks
+  /// (lane_blocks.hpp) that compilers vectorise; the resets follow in one loop.
+  template <class Reset, class SaveFinal, class Prefetch = NoPrefetch>
   void end_step(const std::vector<unsigned char>& terminal, const std::vector<double>& reward,
-                Reset&& reset, SaveFinal&& save_final) {
-    const std::size_t n = elapsed_.size();
-    const bool same_step = mode_ == AutoresetMode::same_step;
-    std::size_t resets = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const bool stepped = active_[i] != 0;
-      const int elapsed = stepped ? elapsed_[i] + 1 : 0;
-      const bool ended = stepped && terminal[i] != 0;
-      const bool limited = stepped && elapsed >= max_steps_;
-      const bool done = ended || limited;
-      elapsed_[i] = elapsed;
-      terminated_[i] = ended ? 1 : 0;
-      truncated_[i] = limited ? 1 : 0;
-      rewards_[i] = stepped ? reward[i] : 0.0;
-      pending_[i] = done && !same_step ? 1 : 0;
-      // The indices to reset, gathered without a branch: the next-step mode resets the ones
-      // not stepped, the same-step mode the ones that finish now.
-      due_[resets] = static_cast<int>(i);
-      resets += (same_step ? done : !stepped) ? 1 : 0;
-    }
-    for (std::size_t r = 0; r < resets; ++r) {
-      const int i = due_[r];
-      if (same_step) {
-        save_final(i);
-        elapsed_[static_cast<std::size_t>(i)] = 0;
-      }
-      reset(i);
-    }
+                Reset&& reset, SaveFinal&& save_final, Prefetch&& prefetch = Prefetch{}) {
+    end_blocks(
+        terminal,
+        [&](std::size_t first, auto count) {
+          reward_block(count, active_.data() + first, reward.data() + first,
+                       rewards_.data() + first);
+        },
+        reset, save_final, prefetch);
+  }
+
+  /// end_step with the same reward for every sub-environment stepped.
+  template <class Reset, class SaveFinal, class Prefetch = NoPrefetch>
+  void end_step(const std::vector<unsigned char>& terminal, double reward, Reset&& reset,
+                SaveFinal&& save_final, Prefetch&& prefetch = Prefetch{}) {
+    end_blocks(
+        terminal,
+        [&](std::size_t first, auto count) {
+          constant_reward_block(count, reward, active_.data() + first, rewards_.data() + first);
+        },
+        reset, save_final, prefetch);
   }
 
   /// The reward of the last step, per sub-environment.
@@ -111,15 +109,105 @@ class VectorEpisodes {
     return static_cast<std::size_t>(environments);
   }
 
+  // end_step, the rewards of a block from rewards(first, count).
+  template <class Rewards, class Reset, class SaveFinal, class Prefetch>
+  void end_blocks(const std::vector<unsigned char>& terminal, Rewards&& rewards, Reset& reset,
+                  SaveFinal& save_final, Prefetch& prefetch) {
+    const bool same_step = mode_ == AutoresetMode::same_step;
+    // Every block's flags first, then the due flags read back as words (not right after the
+    // byte stores, which would stall their forwarding).
+    detail::for_each_block(elapsed_.size(), [&](std::size_t first, auto count) {
+      rewards(first, count);
+      if (same_step) {
+        flag_block<true>(count, max_steps_, terminal.data() + first, active_.data() + first,
+                         elapsed_.data() + first, terminated_.data() + first,
+                         truncated_.data() + first, due_flags_.data() + first);
+      } else {
+        flag_block<false>(count, max_steps_, terminal.data() + first, active_.data() + first,
+                          elapsed_.data() + first, terminated_.data() + first,
+                          truncated_.data() + first, due_flags_.data() + first);
+      }
+    });
+    std::size_t resets = 0;
+    detail::for_each_block(elapsed_.size(), [&](std::size_t first, auto count) {
+      detail::for_each_set_bit(
+          detail::flag_bits(count, due_flags_.data() + first),
+          [&](std::size_t j) { due_[resets++] = static_cast<int>(first + j); });
+    });
+    // The resets after every block's flags, in one loop without data-dependent branches, so
+    // that consecutive resets overlap (their generators' states are mostly out of cache).
+    for (std::size_t r = 0; r < resets; ++r) {
+      if (r + detail::prefetch_distance < resets) prefetch(due_[r + detail::prefetch_distance]);
+      const int i = due_[r];
+      if (same_step) save_final(i);
+      reset(i);
+    }
+  }
+
+  // The rewards of the lanes [0, count) of a block: `reward` where the lane was stepped, +0
+  // elsewhere.
+  template <class Count>
+  static NLDYN_ALWAYS_INLINE void constant_reward_block(Count count, double reward,
+                                                        const unsigned char* NLDYN_RESTRICT active,
+                                                        double* NLDYN_RESTRICT rewards) {
+    for (std::size_t j = 0; j < count; ++j) rewards[j] = active[j] != 0 ? reward : 0.0;
+  }
+
+  // The rewards of the lanes [0, count) of one block: reward[j] where the lane was stepped,
+  // +0 elsewhere (the bits masked: g++ -O2 vectorises this form, not a select).
+  template <class Count>
+  static NLDYN_ALWAYS_INLINE void reward_block(Count count,
+                                               const unsigned char* NLDYN_RESTRICT active,
+                                               const double* NLDYN_RESTRICT reward,
+                                               double* NLDYN_RESTRICT rewards) {
+    for (std::size_t j = 0; j < count; ++j) {
+      std::uint64_t bits;
+      std::memcpy(&bits, reward + j, sizeof bits);
+      bits &= std::uint64_t{0} - (active[j] != 0 ? 1u : 0u);
+      std::memcpy(rewards + j, &bits, sizeof bits);
+    }
+  }
+
+  // The flags of the lanes [0, count) of one block, without a branch, in 0/1 bytes (g++
+  // vectorises the loop in this form); due[j] is set where the reset is due: the next-step
+  // mode resets the lanes not stepped, the same-step mode the ones that finish now (their
+  // step count restarts at 0). `active` becomes the lanes the next step advances.
+  template <bool SameStep, class Count>
+  static NLDYN_ALWAYS_INLINE void flag_block(Count count, int max_steps,
+                                             const unsigned char* NLDYN_RESTRICT terminal,
+                                             unsigned char* NLDYN_RESTRICT active,
+                                             int* NLDYN_RESTRICT elapsed,
+                                             unsigned char* NLDYN_RESTRICT terminated,
+                                             unsigned char* NLDYN_RESTRICT truncated,
+                                             unsigned char* NLDYN_RESTRICT due) {
+    for (std::size_t j = 0; j < count; ++j) {
+      const unsigned char stepped = active[j] != 0 ? 1 : 0;
+      const int steps = (elapsed[j] + 1) * stepped;
+      const unsigned char ended = stepped & (terminal[j] != 0 ? 1 : 0);
+      const unsigned char limited = stepped & (steps >= max_steps ? 1 : 0);
+      const unsigned char done = ended | limited;
+      terminated[j] = ended;
+      truncated[j] = limited;
+      if constexpr (SameStep) {
+        elapsed[j] = done != 0 ? 0 : steps;
+        due[j] = done;
+      } else {
+        elapsed[j] = steps;
+        active[j] = done ^ 1;
+        due[j] = stepped ^ 1;
+      }
+    }
+  }
+
   AutoresetMode mode_;
   int max_steps_;
   std::vector<int> elapsed_;
-  std::vector<unsigned char> pending_;
   std::vector<unsigned char> active_;
   std::vector<double> rewards_;
   std::vector<unsigned char> terminated_;
   std::vector<unsigned char> truncated_;
-  std::vector<int> due_;  // scratch: the sub-environments end_step resets
+  std::vector<unsigned char> due_flags_;  // scratch: nonzero where end_step resets
+  std::vector<int> due_;                  // scratch: the sub-environments end_step resets
 };
 
 }  // namespace nldyn::rl

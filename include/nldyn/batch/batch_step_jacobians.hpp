@@ -71,11 +71,12 @@ int step_with_tangent(const BatchModel<Model>& model, BatchStates<Model::state_d
   constexpr int m = Model::input_dim;
   constexpr int width = BatchModel<Model>::lane_width;
   constexpr const char* where = "nldyn::batch::step_and_jacobians: ";
-  validate_batch_step(where, "substeps", model.size(), x.size(), u.size(), dt, substeps, status,
-                      active);
+  // The matrices first: validate_batch_step resizes an empty status vector once it passes.
   require_matrix_count(where, "A", a.size(), model.size());
   require_matrix_count(where, "B", b.size(), model.size());
   if (parameters != nullptr) require_matrix_count(where, "P", parameters->size(), model.size());
+  validate_batch_step(where, "substeps", model.size(), x.size(), u.size(), dt, substeps, status,
+                      active);
   const Pack h(dt / substeps);
   const IntegrateOptions<Pack> options;
   int failed = 0;
@@ -133,7 +134,8 @@ int step_with_tangent(const BatchModel<Model>& model, BatchStates<Model::state_d
 /// systems that failed in this call.
 ///
 /// Throws std::invalid_argument on the conditions of `BatchStepper::step` (dt, substeps >= 1,
-/// sizes of x, u, status and active) and unless A and B hold N matrices.
+/// sizes of x, u, status and active) and unless A and B hold N matrices; a call that throws
+/// changes nothing.
 template <class Method, class Model>
 int step_and_jacobians(const BatchModel<Model>& model, BatchStates<Model::state_dim>& x,
                        const BatchStates<Model::input_dim>& u, double dt,

@@ -55,8 +55,9 @@ EIGEN_ALWAYS_INLINE void step_chunk(const PackModel& model, const State& x, cons
   }
 }
 /// The argument checks of a batch step, done once before any work: dt finite and > 0,
-/// steps >= 1 (`steps_name` says what they count), and x, u, status (resized to N when
-/// empty) and active of N entries; `where` names the function in the messages.
+/// steps >= 1 (`steps_name` says what they count), and x, u, status (N entries, or none:
+/// then it is resized to N once every check has passed) and active of N entries; `where`
+/// names the function in the messages. Callers make any further check before this one.
 inline void validate_batch_step(const char* where, const char* steps_name, int n, int states,
                                 int inputs, double dt, int steps, std::vector<LaneStatus>& status,
                                 const std::vector<unsigned char>* active) {
@@ -67,8 +68,7 @@ inline void validate_batch_step(const char* where, const char* steps_name, int n
           "the number of systems of the model");
   require(inputs == n, std::string(where) + "the number of inputs", static_cast<double>(inputs),
           "the number of systems of the model");
-  if (status.empty()) status.assign(static_cast<std::size_t>(n), LaneStatus::ok);
-  require(status.size() == static_cast<std::size_t>(n),
+  require(status.empty() || status.size() == static_cast<std::size_t>(n),
           std::string(where) + "the number of statuses", static_cast<double>(status.size()),
           "the number of systems of the model (or 0)");
   if (active != nullptr) {
@@ -76,6 +76,8 @@ inline void validate_batch_step(const char* where, const char* steps_name, int n
             std::string(where) + "the number of active flags", static_cast<double>(active->size()),
             "the number of systems of the model");
   }
+  // Only once every check has passed: a refused call changes nothing.
+  if (status.empty()) status.assign(static_cast<std::size_t>(n), LaneStatus::ok);
 }
 
 }  // namespace detail
@@ -94,7 +96,7 @@ class BatchStepper {
   /// Returns the number of systems that failed in this call.
   ///
   /// Throws std::invalid_argument unless dt is finite and > 0, steps >= 1, and `x`, `u`,
-  /// `status` and `active` hold N entries.
+  /// `status` and `active` hold N entries; a call that throws changes nothing.
   template <class Model>
   static int step(const BatchModel<Model>& model, BatchStates<Model::state_dim>& x,
                   const BatchStates<Model::input_dim>& u, double dt, int steps,

@@ -9,7 +9,8 @@
 ///
 /// Every arithmetic operation of a pack rounds lane by lane as the scalar operation does;
 /// sin and cos of double packs are glibc's libmvec where the build found it
-/// (nldyn/batch/libmvec_math.hpp), xsimd's elsewhere, and exp and tanh are xsimd's: each
+/// (nldyn/batch/libmvec_math.hpp), xsimd's elsewhere, and exp and tanh are xsimd's (exp
+/// guarded against arguments its kernel cannot reduce, nldyn/batch/pack_exp.hpp): each
 /// differs from glibc's scalar function by a few ulp (tests/batch/batch_test.cpp states the
 /// bound on the integrated states).
 
@@ -20,6 +21,7 @@
 #include <xsimd/xsimd.hpp>
 
 #include "nldyn/batch/libmvec_math.hpp"
+#include "nldyn/batch/pack_exp.hpp"
 #include "nldyn/core/scalar_traits.hpp"
 
 namespace nldyn {

@@ -24,15 +24,9 @@ using nldyn::batch::BatchModel;
 using nldyn::batch::BatchStates;
 using nldyn::batch::LaneStatus;
 using nldyn::test::Draw;
+using nldyn::test::kStepJacobianUlpBound;
 using nldyn::test::ulps;
 constexpr int W = nldyn::simd_width<double>;
-
-// The bound on a lane's distance from the scalar step_and_jacobians after one step of dt
-// (up to 3 substeps): the packs' sin and cos differ from glibc's by a few ulp, and the
-// derivatives carry those differences through the stages. Measured by the worst-case case
-// below (g++, libmvec): 2 ulps for x+ and 4 for the Jacobians at -O0, 2.3 and 7.6 at -O2
-// -march=native (AVX-512), where FMA contraction differs between the scalar and the pack code.
-constexpr double kStepJacobianUlpBound = 16;
 
 struct Worst {
   double x = 0, jacobians = 0;
@@ -202,4 +196,6 @@ TEST_CASE("batch step Jacobians: invalid dt, substeps and sizes throw std::inval
                     Catch::Contains("the number of A matrices = 4"));
   CHECK_THROWS_AS(nldyn::batch::step_and_jacobians<RK4>(batch, x, u, 0.1, a, b, p_short, status),
                   std::invalid_argument);
+  // A refused call changes nothing, not even the empty status vector it would have resized.
+  CHECK(status.empty());
 }

@@ -36,50 +36,18 @@ using nldyn::batch::BatchStepper;
 using nldyn::batch::LaneStatus;
 using nldyn::test::Draw;
 using nldyn::test::HardeningViscous;
+using nldyn::test::kLaneUlpBound;
+using nldyn::test::kOneStepUlpBound;
 using nldyn::test::LinearStribeck;
+using nldyn::test::scalar_steps;
 using nldyn::test::SofteningRegularized;
 using nldyn::test::ulps;
 constexpr int W = nldyn::simd_width<double>;
 
-// The bound on the lane-against-scalar distance (ulps()) after 50 steps from random states:
-// the packs' sin and cos (libmvec's, or xsimd's without it) and xsimd's exp and tanh differ
-// from glibc's by up to a few ulp, and the steps carry those differences on. Measured by the
-// "worst case" test below, with 2 (SSE2) and 8 (AVX-512) lanes: with libmvec 78.5 ulps without
-// contraction (g++ -O0, or -O2 -march=native -ffp-contract=off), 49.5 with g++ -O2
-// -march=native, 105 with clang++ -march=native (-O0 and -O2), where the compiler fuses
-// a * b + c into FMAs in the scalar and the pack code at different places, and 162.5 with
-// clang++ -O0 and 2 SSE2 lanes (the asan preset); with xsimd's sin and cos 53 and 70 (g++).
-// The bound is a little above.
-constexpr double kLaneUlpBound = 192;
-// The same after one step: 2 ulps measured without FMA, 2.26 with (xsimd's: 1 and 2).
-constexpr double kOneStepUlpBound = 4;
 // The packs' sin and cos against glibc's scalar ones, relative ulps of glibc's value: libmvec
 // is documented within 4 ulp of the exact value and glibc's within 1; measured 3 on [-4, 4]
 // and up to 4 (cos near 1e6) with libmvec, 1 and 2 with xsimd.
 constexpr double kSinCosUlpBound = 5;
-
-// The scalar reference: `steps` steps of Method on one system, through the scalar engine.
-template <class Method, class Model>
-typename Model::State scalar_steps(const Model& model, typename Model::State x,
-                                   const typename Model::Input& u, double h, int steps) {
-  using State = typename Model::State;
-  auto system = [&](double /*t*/, const State& y) -> State { return model.f(y, u); };
-  for (int s = 0; s < steps; ++s) {
-    State next;
-    if constexpr (std::is_same_v<Method, nldyn::SemiImplicitEuler>) {
-      nldyn::IntegrationStatistics statistics;
-      nldyn::SemiImplicitEuler::Kernel<State>::template advance<Model>(
-          system, 0.0, x, model.f(x, u), h, next, statistics);
-    } else {
-      using Stepper = nldyn::ExplicitRungeKutta<Method>;
-      typename Stepper::template Stages<State> k;
-      k[0] = model.f(x, u);
-      Stepper::advance(system, 0.0, x, h, k, next);
-    }
-    x = next;
-  }
-  return x;
-}
 
 struct Comparison {
   double worst = 0;  // ulps()
@@ -305,6 +273,8 @@ TEST_CASE("invalid sizes, steps and dt throw std::invalid_argument naming them")
   std::vector<unsigned char> active(3, 1);
   CHECK_THROWS_WITH(Step::step(batch, x, u, 0.1, 1, status, &active),
                     Catch::Contains("number of active flags = 3"));
+  // A refused call changes nothing, not even the empty status vector it would have resized.
+  CHECK(status.empty());
   // A pack model validates every lane: the message lists the lanes.
   using Pack = nldyn::SimdScalar<double>;
   CHECK_THROWS_WITH(
@@ -434,5 +404,35 @@ TEST_CASE("the packs' sin and cos against glibc's: small and large angles, non-f
       CHECK(std::isnan(Lanes::lane(pair.sin, lane)));
       CHECK(std::isnan(Lanes::lane(pair.cos, lane)));
     }
+  }
+}
+
+TEST_CASE("the packs' exp and tanh of huge and non-finite arguments (pack_exp.hpp)") {
+  // xsimd's own exp converts these arguments' multiple of log 2 to an integer, undefined
+  // behaviour that the asan preset's UBSan reports; nldyn's overload gives the limits itself.
+  using Pack = nldyn::SimdScalar<double>;
+  using Lanes = nldyn::LaneTraits<Pack>;
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double x : {1e300, -1e300, 7e18, -7e18, inf, -inf, 746.5, -746.5, 700.0, -700.0}) {
+    CAPTURE(x);
+    using std::exp;
+    using std::tanh;
+    const Pack e = exp(Pack(x));
+    const Pack t = tanh(Pack(x));
+    const double reference = std::exp(x);
+    for (int lane = 0; lane < Lanes::size; ++lane) {
+      if (std::isfinite(reference) && reference > 0) {
+        CHECK(ulps(Lanes::lane(e, lane), reference) <= kOneStepUlpBound);
+      } else {
+        CHECK(Lanes::lane(e, lane) == reference);  // 0 or inf
+      }
+      CHECK(Lanes::lane(t, lane) == std::tanh(x));
+    }
+  }
+  const Pack e = exp(Pack(std::numeric_limits<double>::quiet_NaN()));
+  const Pack t = tanh(Pack(std::numeric_limits<double>::quiet_NaN()));
+  for (int lane = 0; lane < Lanes::size; ++lane) {
+    CHECK(std::isnan(Lanes::lane(e, lane)));
+    CHECK(std::isnan(Lanes::lane(t, lane)));
   }
 }

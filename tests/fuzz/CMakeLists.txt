@@ -11,6 +11,11 @@ set(nldyn_fuzz_harnesses
   events
   switched
   discrete)
+# The batch layer's harness needs xsimd (nldyn::batch).
+if(TARGET nldyn::batch)
+  list(APPEND nldyn_fuzz_harnesses batch)
+endif()
+find_package(Threads REQUIRED)
 
 foreach(harness IN LISTS nldyn_fuzz_harnesses)
   set(source "${CMAKE_CURRENT_SOURCE_DIR}/${harness}_fuzz.cpp")
@@ -31,7 +36,10 @@ foreach(harness IN LISTS nldyn_fuzz_harnesses)
     set_tests_properties("fuzz corpus replay: ${harness}" PROPERTIES LABELS "unit;fuzz")
     set(target ${harness}_replay)
   endif()
-  target_link_libraries(${target} PRIVATE nldyn::nldyn)
+  target_link_libraries(${target} PRIVATE nldyn::nldyn Threads::Threads)
+  if(harness STREQUAL "batch")
+    target_link_libraries(${target} PRIVATE nldyn::batch)
+  endif()
   target_include_directories(${target} PRIVATE "${PROJECT_SOURCE_DIR}/tests")
   nldyn_set_warnings(${target})
 endforeach()

@@ -10,7 +10,8 @@ set(nldyn_fuzz_harnesses
   integrate
   events
   switched
-  discrete)
+  discrete
+  ensemble)
 # The batch layer's harness needs xsimd (nldyn::batch).
 if(TARGET nldyn::batch)
   list(APPEND nldyn_fuzz_harnesses batch)

@@ -254,7 +254,16 @@ void compare_jacobians(const Batch<Model>& s, int i, const typename Model::State
   using Scalar = typename nldyn::batch::detail::TangentMethod<Method>::type;
   const nldyn::DiscretizedModel<Scalar, Model> plant(s.models[static_cast<std::size_t>(i)], call.dt,
                                                      call.steps);
-  const auto reference = plant.step_and_jacobians(x0, s.u.get(i), nldyn::parameter_jacobian);
+  // With P only when the call asked for it: P may overflow where A and B do not.
+  const bool with_p = call.kind == 2;
+  auto reference = plant.step_and_jacobians(x0, s.u.get(i), nldyn::parameter_jacobian);
+  if (!with_p) {
+    const auto without_p = plant.step_and_jacobians(x0, s.u.get(i));
+    reference.status = without_p.status;
+    reference.x = without_p.x;
+    reference.A = without_p.A;
+    reference.B = without_p.B;
+  }
   if (reference.status == nldyn::IntegrationStatus::domain_left) return;
   const bool batch_ok = s.status[static_cast<std::size_t>(i)] == LaneStatus::ok;
   const std::string lane = "system " + std::to_string(i) + ": ";
@@ -262,7 +271,6 @@ void compare_jacobians(const Batch<Model>& s, int i, const typename Model::State
   const auto a = s.a.get(i);
   const auto b = s.b.get(i);
   const auto p = s.p.get(i);
-  const bool with_p = call.kind == 2;
   if (exact_model<Model>()) {
     NLDYN_FUZZ_CHECK(batch_ok == reference.ok(),
                      lane + "the batch and DiscretizedModel disagree on the failure (" +

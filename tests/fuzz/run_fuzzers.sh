@@ -21,7 +21,7 @@ seed="${3:-}"
 # Executions per second of each harness on an idle 2-core machine (RELIABILITY.md), to turn
 # seconds into a run count when a seed is given.
 declare -A rate=([model_construction]=19000 [model_evaluation]=19000 [integrate]=2000
-                 [events]=1500 [switched]=1000 [discrete]=500)
+                 [events]=1500 [switched]=1000 [discrete]=500 [batch]=1500 [ensemble]=3000)
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1"
@@ -29,8 +29,14 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 
 status=0
 printf '%-20s %12s %10s %8s %8s\n' harness executions exec/s corpus coverage
-for harness in model_construction model_evaluation integrate events switched discrete; do
+# NLDYN_FUZZ_HARNESSES="batch ensemble" runs those harnesses only.
+read -r -a harnesses <<<"${NLDYN_FUZZ_HARNESSES:-model_construction model_evaluation integrate events switched discrete batch ensemble}"
+for harness in "${harnesses[@]}"; do
   fuzzer="$build/tests/fuzz/${harness}_fuzzer"
+  if [[ "$harness" == batch && ! -x "$fuzzer" ]]; then
+    echo "run_fuzzers.sh: no batch_fuzzer (the batch layer needs xsimd): skipped" >&2
+    continue
+  fi
   corpus="$root/tests/fuzz/corpus/$harness"
   mkdir -p "$scratch/$harness" "$scratch/$harness-artifacts"
   log="$scratch/$harness.log"

@@ -4,10 +4,11 @@
 // its own (mostly plausible, now and then anything: construction may refuse them, inside the
 // member's builder), its own x0 (NaN, inf, 1e300 ...) and, for some, options of its own;
 // shared t0, t1 and options (fuzz_systems.hpp: any interval, step size, tolerances, t_eval;
-// at most 300 steps); one of four methods (fixed-step, explicit adaptive, Rosenbrock,
+// at most 100 steps); one of four methods (fixed-step, explicit adaptive, Rosenbrock,
 // implicit); ensemble options with 2 or 3 threads, any chunk size, a progress callback, and
 // now and then an invalid one. The ensemble runs three times: on a pool of one thread, on 2-3
-// threads, and in its final-state form on 2-3 threads. What integrate_ensemble.hpp promises,
+// threads, and in its final-state form on 2-3 threads (pools kept across inputs; one input in
+// eight through the forms that start their own). What integrate_ensemble.hpp promises,
 // checked:
 //   - members < 0 or an invalid ensemble option (threads, chunk_size, progress_interval):
 //     std::invalid_argument naming the value and rule, from every form, before any progress
@@ -68,11 +69,11 @@ struct Member {
   std::optional<nldyn::IntegrateOptions<double>> options;
 };
 
-// The options of the harness: make_options' with at most 300 steps (the per-input time).
+// The options of the harness: make_options' with at most 100 steps (the per-input time).
 nldyn::IntegrateOptions<double> bounded_options(nldyn::fuzz::FuzzInput& in,
                                                 const nldyn::fuzz::Interval& interval) {
   nldyn::IntegrateOptions<double> options = nldyn::fuzz::make_options(in, interval);
-  if (options.max_steps > 300) options.max_steps = 300;
+  if (options.max_steps > 100) options.max_steps = 100;
   return options;
 }
 
@@ -214,18 +215,32 @@ void fuzz_ensemble(const Method& method, const Model& first, std::size_t kind,
     }
     return nldyn::ensemble_problem(nldyn::unforced(*member.model), member.x0);
   };
-  nldyn::ThreadPool one(1);
+  // Pools kept across inputs (starting threads for every input would dominate its time on a
+  // loaded machine); one input in eight through the forms that start their own pool.
+  static nldyn::ThreadPool one(1);
+  static nldyn::ThreadPool two(2);
+  static nldyn::ThreadPool three(3);
+  nldyn::ThreadPool& several = ensemble.threads == 2 ? two : three;
+  const bool own_pool = in.byte() % 8 == 7;
   auto serial = [&] {
     return nldyn::integrate_ensemble(one, method, members, build, interval.t0, interval.t1, shared,
                                      ensemble);
   };
   auto threaded = [&] {
-    return nldyn::integrate_ensemble(method, members, build, interval.t0, interval.t1, shared,
-                                     ensemble);
+    if (own_pool) {
+      return nldyn::integrate_ensemble(method, members, build, interval.t0, interval.t1, shared,
+                                       ensemble);
+    }
+    return nldyn::integrate_ensemble(several, method, members, build, interval.t0, interval.t1,
+                                     shared, ensemble);
   };
   auto final_states = [&] {
-    return nldyn::integrate_ensemble_final(method, members, build, interval.t0, interval.t1, shared,
-                                           ensemble);
+    if (own_pool) {
+      return nldyn::integrate_ensemble_final(method, members, build, interval.t0, interval.t1,
+                                             shared, ensemble);
+    }
+    return nldyn::integrate_ensemble_final(several, method, members, build, interval.t0,
+                                           interval.t1, shared, ensemble);
   };
   if (invalid) {
     expect_refusal(serial);

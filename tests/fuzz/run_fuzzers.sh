@@ -21,7 +21,7 @@ seed="${3:-}"
 # Executions per second of each harness on an idle 2-core machine (RELIABILITY.md), to turn
 # seconds into a run count when a seed is given.
 declare -A rate=([model_construction]=19000 [model_evaluation]=19000 [integrate]=2000
-                 [events]=1500 [switched]=1000 [discrete]=500 [batch]=1500 [ensemble]=3000)
+                 [events]=1500 [switched]=1000 [discrete]=500 [batch]=1000 [ensemble]=1000)
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1"

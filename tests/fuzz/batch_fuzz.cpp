@@ -1,15 +1,17 @@
 // SPDX-License-Identifier: MIT
-// Fuzz: the SIMD batch layer (nldyn/batch.hpp). From the bytes: N systems (1 to 70, any
-// remainder modulo the lane width) of one smooth model with per-system parameters, the test
-// ranges or anything at all, states and inputs (moderate, or NaN, inf, 1e300, denormal ...),
-// statuses (some systems already failed, or an empty vector), an active mask, then up to
-// three calls of BatchStepper<Method>::step or batch::step_and_jacobians (with and without
-// P) with any dt, steps and substeps, one of the seven batch methods, and now and then an
-// argument of the wrong size. Properties:
+// Fuzz: the SIMD batch layer (nldyn/batch.hpp). From the bytes: N systems (1 to 69, now and
+// then 200 to 399; any remainder modulo the lane width) of one smooth model with per-system
+// parameters, the test ranges or anything at all, states and inputs (moderate, or NaN, inf, 1e300,
+// denormal ...), statuses (some systems already failed, or an empty vector), an active mask, then
+// up to three calls of BatchStepper<Method>::step or batch::step_and_jacobians (with and without P)
+// with any dt, steps and substeps, one of the seven batch methods, and now and then an argument of
+// the wrong size. Properties:
 //   - A call with an invalid argument (dt not finite and > 0, steps or substeps < 1, a
 //     vector or matrix set not of N) throws std::invalid_argument naming the value and rule
 //     and changes nothing: states, statuses, A, B, P bit for bit.
-//   - Any other call throws nothing; it returns the number of systems it failed.
+//   - Any other call throws nothing; it returns the number of systems it failed. `step` on a
+//     ThreadPool of 2 or 3 threads gives the same states, statuses and return value, bit for
+//     bit (a batch of 200 or more systems is split into tasks when the steps are many).
 //   - A system not stepped (inactive, or its status not ok) keeps x, status, A, B and P bit
 //     for bit. A stepped system that ends ok has a finite x (and A, B, P); one that fails
 //     keeps its last finite state (step: x finite, or the start state if the first step
@@ -173,7 +175,8 @@ struct Call {
   int kind;  // 0 step, 1 step_and_jacobians, 2 with P
   double dt;
   int steps;
-  int misuse;  // 0 none; 1 x, 2 u, 3 status, 4 active, 5 A, 6 B, 7 P
+  int misuse;   // 0 none; 1 x, 2 u, 3 status, 4 active, 5 A, 6 B, 7 P
+  int threads;  // step only: 0, or the same call on a pool of 2 or 3 threads as well
 };
 
 template <class Method, class Model>
@@ -300,6 +303,7 @@ void run_call(Batch<Model>& s, const Call& call, bool tame_parameters) {
   const int n = s.model.size();
   const BatchStates<Model::state_dim> x0 = s.x;
   std::vector<LaneStatus> status0 = s.status;
+  const std::vector<LaneStatus> status_before = s.status;
   const auto a0 = s.a;
   const auto b0 = s.b;
   const auto p0 = s.p;
@@ -363,6 +367,24 @@ void run_call(Batch<Model>& s, const Call& call, bool tame_parameters) {
       compare_step<Method>(s, i, start, call, envelope);
     } else {
       compare_jacobians<Method>(s, i, start, call, envelope);
+    }
+  }
+  if (call.threads > 0) {
+    // The same call on a pool: the same states, statuses and return value, bit for bit.
+    static nldyn::ThreadPool two(2);
+    static nldyn::ThreadPool three(3);
+    BatchStates<Model::state_dim> x = x0;
+    std::vector<LaneStatus> status = status_before;
+    const int pool_failed = nldyn::batch::BatchStepper<Method>::step(
+        call.threads == 2 ? two : three, s.model, x, s.u, call.dt, call.steps, status,
+        s.masked ? &s.active : nullptr);
+    NLDYN_FUZZ_CHECK(
+        pool_failed == failed && status == s.status,
+        "the call on a pool of " + std::to_string(call.threads) + " threads failed other systems");
+    for (int i = 0; i < n; ++i) {
+      NLDYN_FUZZ_CHECK(same_lane(x, s.x, i),
+                       "the call on a pool of " + std::to_string(call.threads) +
+                           " threads gave system " + std::to_string(i) + " another state");
     }
   }
   NLDYN_FUZZ_CHECK(failed == newly_failed, "the call returned " + std::to_string(failed) +
@@ -443,6 +465,8 @@ void fuzz_batch(nldyn::fuzz::FuzzInput& in, int n, bool tame) {
     }
     call.misuse = in.byte() % 16 == 0 ? 1 + static_cast<int>(in.index(7)) : 0;
     if (call.kind != 2 && call.misuse == 7) call.misuse = 0;
+    const int threads = in.byte() % 4;
+    call.threads = call.kind == 0 && threads >= 2 ? threads : 0;
     if (call.kind == 0 && (call.misuse == 5 || call.misuse == 6)) call.misuse = 0;
     nldyn::fuzz::input_trace() += "| call " + std::to_string(c) + " kind " +
                                   std::to_string(call.kind) + " dt " + std::to_string(call.dt) +
@@ -504,7 +528,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   nldyn::fuzz::FuzzInput in(data, size);
   const std::size_t kind = in.index(7);
   const std::size_t method = in.index(7);
-  const int n = 1 + static_cast<int>(in.index(70));
+  // N up to 69, or (index 69) 200 to 399: enough systems for a pool to split the batch.
+  int n = 1 + static_cast<int>(in.index(70));
+  if (n == 70) n = 200 + static_cast<int>(in.index(200));
   const bool tame = in.boolean();
   nldyn::fuzz::input_trace() = "model " + std::to_string(kind) + ", method " +
                                std::to_string(method) + ", N " + std::to_string(n) +

@@ -108,6 +108,36 @@ struct SensitivityStepperOf<RadauIIA5, Model, Columns> {
   using type = RadauSensitivityStepper<Model, Columns>;
 };
 
+/// A t_eval sample whose interpolated tangent overflowed inside a finite step (finite T at
+/// both ends, as RELIABILITY.md #14 for states): the run ends with non_finite_sensitivity at
+/// that sample's time; the last good point is the sample before it (or t0), with the
+/// trajectory and the sensitivities up to there. `result.sample_sensitivities` holds the
+/// finite samples.
+template <class Result, class Scalar, class State, class Initial>
+void end_at_last_finite_sample(Result& result, const Scalar& t0, const State& x0,
+                               const std::vector<Scalar>& t_eval, const Initial& initial) {
+  const std::size_t good = result.sample_sensitivities.size();
+  result.status = IntegrationStatus::non_finite_sensitivity;
+  result.failure_time = t_eval[good];
+  const Scalar t_good = good > 0 ? t_eval[good - 1] : t0;
+  const bool forward = result.failure_time > t0;
+  std::size_t kept = 0;
+  while (kept < result.trajectory.size() && (forward ? result.trajectory.times[kept] <= t_good
+                                                     : result.trajectory.times[kept] >= t_good)) {
+    ++kept;
+  }
+  result.trajectory.times.resize(kept);
+  result.trajectory.states.resize(kept, x0);
+  result.t = t_good;
+  if (good > 0) {
+    result.x = result.trajectory.states[kept - 1];
+    result.sensitivities = result.sample_sensitivities[good - 1];
+  } else {
+    result.x = x0;
+    result.sensitivities = initial;
+  }
+}
+
 template <TangentColumns Columns, class Method, class Model>
 SensitivityResult<Model, Columns == TangentColumns::state_input_and_parameters>
 integrate_sensitivities(const Method& /*method*/, const Model& model,
@@ -135,6 +165,12 @@ integrate_sensitivities(const Method& /*method*/, const Model& model,
   result.sensitivities = Sensitivities<Model, with_parameters>::from(record.tangent());
   result.sample_sensitivities.reserve(record.samples().size());
   for (const auto& tangent : record.samples()) {
+    if (!all_finite(tangent)) {
+      end_at_last_finite_sample(
+          result, t0, x0, options.t_eval,
+          Sensitivities<Model, with_parameters>::from(TangentLayout<Model, Columns>::initial()));
+      break;
+    }
     result.sample_sensitivities.push_back(Sensitivities<Model, with_parameters>::from(tangent));
   }
   return result;

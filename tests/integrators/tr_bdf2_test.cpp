@@ -261,6 +261,29 @@ TEST_CASE("TR-BDF2: Robertson kinetics against the reference solutions",
   }
 }
 
+TEST_CASE("TR-BDF2: Robertson to 1e11 with the test set's tolerances",
+          "[integrators][tr_bdf2][stiff]") {
+  // The Bari test set's ROBER (atol = 1e-4 rtol): steps grow to ~1e10, the stiffness within a
+  // step falls, and a Newton iteration that let one increment decide ended these runs with
+  // step_size_underflow or wrong by 8-11 digits (RELIABILITY.md 26). Measured mescd now: 5.31,
+  // 6.29 and 7.19 at rtol 1e-4, 1e-6 and 1e-8.
+  using Problem = nldyn::test::RobertsonTestSet;
+  for (const double rtol : {1e-4, 1e-6, 1e-8}) {
+    nldyn::IntegrateOptions<double> options;
+    options.rtol = rtol;
+    options.atol = rtol * Problem::atol_per_rtol;
+    const auto result = nldyn::integrate(nldyn::TrBdf2{}, Problem{}, Problem::initial(), 0.0,
+                                         Problem::t_end, options);
+    INFO("rtol " << rtol << ": status " << static_cast<int>(result.status) << " at t = " << result.t
+                 << ", " << result.statistics.accepted_steps << " steps");
+    REQUIRE(result.ok());
+    const double digits =
+        nldyn::test::mescd(result.x, Problem::reference(), options.rtol, options.atol);
+    INFO("mescd " << digits);
+    CHECK(digits >= -std::log10(rtol) - 1.5);
+  }
+}
+
 TEST_CASE("TR-BDF2: the stiff mass-spring under a held load", "[integrators][tr_bdf2][stiff]") {
   // As for Rodas4 (rosenbrock_test.cpp): 500 N applied at rest to the hardening spring
   // (k = 1e4, a = 10, c = 1e2); it rings down in ~0.1 s and then holds the static deflection.

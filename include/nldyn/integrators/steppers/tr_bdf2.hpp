@@ -24,6 +24,13 @@
 /// options.newton.max_iterations. A failed solve makes `attempt` return false; the loop
 /// retries a quarter of the step.
 ///
+/// The first iteration decides alone (with eta_0) only while ||W||_inf <= 2. J is F's
+/// Jacobian at the step's start, and the stages lie up to h later: where the stiffness falls
+/// within the step (Robertson's long steps, a stiffness that ends), the true Jacobian at the
+/// stage is far less stiff than J, W^-1 shrinks the residual by up to ||W||, and a tiny first
+/// increment is a false convergence, not a small error. Since ||W^-1 r|| >= ||r|| / ||W||, a
+/// mild W cannot hide a residual; a stiff one must show its contraction in a second iteration.
+///
 /// The error estimate is Hosea and Shampine's, W^-1 h sum_i e_i F_i (local error h^3), and
 /// the dense output the cubic Hermite interpolant with F at both ends. The filtered estimate
 /// stays bounded as h |lambda| grows but does not vanish: for a stiff mode it tends to ~1.6
@@ -132,6 +139,7 @@ class TrBdf2 {
         ++stats.lu_factorizations;
         factored_ = true;
         factored_h_ = h;
+        mild_ = w_.cwiseAbs().rowwise().sum().maxCoeff() <= real_scalar_t<Scalar>(2);
       }
       const Scalar dh = d * h;
       k1_ = h * f0_;
@@ -228,7 +236,7 @@ class TrBdf2 {
             return false;
           }
         }
-        if (eta * norm <= tolerance) return true;
+        if ((k > 0 || mild_) && eta * norm <= tolerance) return true;
         previous = norm;
       }
       return false;
@@ -260,6 +268,7 @@ class TrBdf2 {
     bool jacobian_current_ = false;  // J belongs to the step's start
     bool factored_ = false;          // W is factorised for J and factored_h_
     bool end_current_ = false;       // f_end_ is F at the completed step's end
+    bool mild_ = false;              // ||W||_inf <= 2: one Newton iteration may decide
   };
 };
 

@@ -35,8 +35,8 @@
 /// the dense output the cubic Hermite interpolant with F at both ends. The filtered estimate
 /// stays bounded as h |lambda| grows but does not vanish: for a stiff mode it tends to ~1.6
 /// times the start's deviation from the slow manifold (TR's R(inf) = -1 in stage 2), so a
-/// step may be rejected down to h |lambda| ~ 1 (Robertson at rtol 1e-6: 50 of 266 attempts). For
-/// fixed-size states the step loop does not allocate (Eigen's PartialPivLU works in place).
+/// step that starts off the manifold may be rejected down to h |lambda| ~ 1. For fixed-size
+/// states the step loop does not allocate (Eigen's PartialPivLU works in place).
 
 #include <cmath>
 #include <limits>

@@ -10,9 +10,11 @@
 // start but whose stages lie up to a long step later. A Newton iteration with a far too stiff J
 // makes tiny increments that look converged after one iteration, and the run drifts to errors
 // of 100 to 10^6 times the tolerance while every step passes its error test (RELIABILITY.md 22,
-// 26). Every accepted step must stay within 40 (falling) or 60 (window) tolerances of sin t, or
-// within twice the method's own worst error on lambda = 1 over the same interval, when that is
-// larger (TR-BDF2, of order 2, at tight tolerances: 130 tolerances at 1e-8 on lambda = 1).
+// 26). The Rosenbrock methods, linearly implicit, are damped the same way by the start's W and
+// rely on their end check (RELIABILITY.md 27). Every accepted step must stay within 40 (falling) or
+// 60 (window) tolerances of sin t, or within twice the method's own worst error on lambda = 1 over
+// the same interval, when that is larger (TR-BDF2, of order 2, at tight tolerances: 130 tolerances
+// at 1e-8 on lambda = 1).
 #include <nldyn/integrators/integrate.hpp>
 #include <nldyn/integrators/steppers/bdf.hpp>
 #include <nldyn/integrators/steppers/radau_iia.hpp>
@@ -85,18 +87,19 @@ void check_profile(const ChangingStiffness& problem, double t1, double bound) {
 
 TEMPLATE_TEST_CASE("Falling stiffness: a kept Jacobian does not make the run drift",
                    "[integrators][stiff]", nldyn::Bdf, nldyn::Ndf, nldyn::RadauIIA5,
-                   nldyn::StiffnessSwitching<>, nldyn::TrBdf2, nldyn::Rodas5P) {
+                   nldyn::StiffnessSwitching<>, nldyn::TrBdf2, nldyn::Rodas4, nldyn::Rodas5P) {
   for (const double rate : {1.0, 5.0}) {
     INFO("r = " << rate);
     check_profile<TestType>(ChangingStiffness{Profile::falling, rate}, 30.0, 40.0);
   }
 }
 
-// Rodas4 and Rodas5P are not in this list: with no Newton iteration to check, their stages
-// are filtered by the start's W throughout the step, and on this profile they reach 1e3
-// tolerances at rtol 1e-3 and 1e-4 (RELIABILITY.md 26).
-TEMPLATE_TEST_CASE("A stiffness window: a step off the stiff plateau is not falsely converged",
+// Rodas4 and Rodas5P have no Newton iteration to check: their stages are filtered by the
+// start's W throughout the step, and before their end check they reached 1e3 tolerances here at
+// rtol 1e-3 and 1e-4 (RELIABILITY.md 27).
+TEMPLATE_TEST_CASE("A stiffness window: a step off the stiff plateau is not falsely accepted",
                    "[integrators][stiff]", nldyn::Bdf, nldyn::Ndf, nldyn::RadauIIA5,
-                   nldyn::StiffnessSwitching<>, nldyn::TrBdf2) {
+                   nldyn::StiffnessSwitching<>, nldyn::TrBdf2, nldyn::Rodas4, nldyn::Rodas5P,
+                   (nldyn::StiffnessSwitching<nldyn::DormandPrince54, nldyn::Rodas4>)) {
   check_profile<TestType>(ChangingStiffness{Profile::window}, 6.0, 60.0);
 }

@@ -145,9 +145,10 @@ TEMPLATE_TEST_CASE("Rodas5P: the test set's reference solutions", "[integrators]
     const auto& s = result.statistics;
     INFO("rtol " << rtol << ": mescd " << digits << ", steps " << s.accepted_steps << " (+"
                  << s.rejected_steps << "), F " << s.rhs_evaluations);
-    // One LU and one Jacobian per attempt / accepted step, seven F per attempt.
+    // One LU per attempt, and one Jacobian at the start and at each accepted step's end (the
+    // end check; no trial fails it here).
     CHECK(s.lu_factorizations == s.accepted_steps + s.rejected_steps);
-    CHECK(s.jacobian_evaluations == s.accepted_steps);
+    CHECK(s.jacobian_evaluations == s.accepted_steps + 1);
     CHECK(digits >= -std::log10(rtol) - 0.5);
   }
 }

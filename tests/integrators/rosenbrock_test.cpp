@@ -208,7 +208,9 @@ TEST_CASE("Rodas4: Robertson kinetics with far fewer steps than Dormand-Prince 5
   // Rosenbrock methods conserve linear invariants (here y1 + y2 + y3 = 1) to rounding.
   CHECK_THAT(rodas.x.sum(), Catch::Matchers::WithinAbs(1.0, 1e-13));
   CHECK(rodas.statistics.finite_difference_jacobians == 0);
-  CHECK(rodas.statistics.jacobian_evaluations == rodas.statistics.accepted_steps);
+  // One J at the start and one at each accepted step's end (the end check, kept for the next
+  // step); no trial fails the end check here.
+  CHECK(rodas.statistics.jacobian_evaluations == rodas.statistics.accepted_steps + 1);
   CHECK(rodas.statistics.lu_factorizations ==
         rodas.statistics.accepted_steps + rodas.statistics.rejected_steps);
 }
@@ -226,12 +228,13 @@ TEST_CASE("Rodas4: a callable without a Jacobian falls back to finite difference
   REQUIRE(plain.ok());
   CHECK(analytic.statistics.finite_difference_jacobians == 0);
   CHECK(plain.statistics.finite_difference_jacobians == plain.statistics.jacobian_evaluations);
-  CHECK(plain.statistics.jacobian_evaluations == plain.statistics.accepted_steps);
-  // F: the first point, the initial-step probe, 5 stages per attempt, the next start after
-  // each accepted step but the last, and per Jacobian 3 difference columns plus dF/dt.
+  CHECK(plain.statistics.jacobian_evaluations == plain.statistics.accepted_steps + 1);
+  // F: the first point, the initial-step probe, 5 stages per attempt, F at each accepted
+  // step's end (the end check), 3 difference columns per Jacobian, and the difference dF/dt
+  // at each step's start.
   const auto& st = plain.statistics;
-  CHECK(st.rhs_evaluations == 2 + 5 * (st.accepted_steps + st.rejected_steps) +
-                                  (st.accepted_steps - 1) + 4 * st.jacobian_evaluations);
+  CHECK(st.rhs_evaluations == 2 + 5 * (st.accepted_steps + st.rejected_steps) + st.accepted_steps +
+                                  3 * st.jacobian_evaluations + st.accepted_steps);
   // Forward differences are accurate to ~sqrt(eps): the same answer to the tolerance.
   CHECK((plain.x - analytic.x).cwiseAbs().maxCoeff() < 1e-6);
 }
@@ -260,8 +263,7 @@ TEST_CASE("Rodas4: exact dF/dt from a signal's derivative", "[integrators][rosen
   REQUIRE(reference.ok());
   // The exact dF/dt costs no evaluation of F (compare the finite-difference count above).
   const auto& st = rodas.statistics;
-  CHECK(st.rhs_evaluations ==
-        2 + 5 * (st.accepted_steps + st.rejected_steps) + (st.accepted_steps - 1));
+  CHECK(st.rhs_evaluations == 2 + 5 * (st.accepted_steps + st.rejected_steps) + st.accepted_steps);
   // The forced response is ~0.01 m; rtol 1e-8 per step over a few hundred steps.
   CHECK((rodas.x - reference.x).cwiseAbs().maxCoeff() < 1e-8);
 }

@@ -136,14 +136,14 @@ TEST_CASE("with_jacobian: a lambda with an attached Jacobian needs no difference
     CHECK(run.x == reference.x);
   }
 
-  // Without autonomy the Rosenbrock method differences dF/dt: one more F per Jacobian.
+  // Without autonomy the Rosenbrock method differences dF/dt: one more F per step start.
   const auto timed = nldyn::with_jacobian(rhs, jacobian);
   const auto run = nldyn::integrate(nldyn::Rodas4{}, timed, kRobertsonY0, 0.0, 40.0, options);
   REQUIRE(run.ok());
   CHECK(run.statistics.finite_difference_jacobians == 0);
-  CHECK(run.statistics.finite_difference_time_derivatives == run.statistics.jacobian_evaluations);
+  CHECK(run.statistics.finite_difference_time_derivatives == run.statistics.accepted_steps);
   CHECK(run.statistics.rhs_evaluations ==
-        reference.statistics.rhs_evaluations + run.statistics.jacobian_evaluations);
+        reference.statistics.rhs_evaluations + run.statistics.accepted_steps);
 }
 
 TEST_CASE("with_time_derivative: an exact dF/dt for a forced linear system",

@@ -215,8 +215,9 @@ TEST_CASE("Stick-slip: Rodas4 runs every mode on the model's analytic Jacobians"
   REQUIRE(result.switches.size() == 3);
   const auto& stats = result.statistics;
   CHECK(stats.finite_difference_jacobians == 0);
-  // One Jacobian per accepted step and one LU per attempt, summed over every piece.
-  CHECK(stats.jacobian_evaluations == stats.accepted_steps);
+  // One Jacobian at each piece's start and at each accepted step's end (the end check), and
+  // one LU per attempt, summed over the four pieces.
+  CHECK(stats.jacobian_evaluations == stats.accepted_steps + 4);
   CHECK(stats.lu_factorizations == stats.accepted_steps + stats.rejected_steps);
   // Rodas4: six stages, F at each step's start and five more per attempt, plus F at the
   // switch points (one per piece start).

@@ -45,6 +45,13 @@
 ///       static constexpr bool owns_step_size;
 ///       Scalar step_after_accept(step, err);
 ///       Scalar step_after_reject(step, err, bool solved);
+///       // Optional, adaptive only: a second error norm from what the method evaluates at
+///       // the trial's end (Rosenbrock: F and J there), declared by `checks_trial_end =
+///       // true`. The loop calls it once error() has passed and x_new is inside the domain:
+///       // above 1 it rejects the trial as error() does, with this norm for the controller;
+///       // NaN rejects it as non-finite.
+///       static constexpr bool checks_trial_end;
+///       Scalar end_error(System&, t, x, h, t_new, x_new, IntegrationStatistics&);
 ///     };
 ///
 /// A new family is a new stepper; nothing in the loop changes. A method of a family is a
@@ -84,6 +91,13 @@ struct OwnsStepSize : std::false_type {};
 template <class Stepper>
 struct OwnsStepSize<Stepper, std::void_t<decltype(Stepper::owns_step_size)>>
     : std::bool_constant<Stepper::owns_step_size> {};
+
+/// True when the stepper checks a trial's end after its error test (`checks_trial_end`).
+template <class Stepper, class = void>
+struct ChecksTrialEnd : std::false_type {};
+template <class Stepper>
+struct ChecksTrialEnd<Stepper, std::void_t<decltype(Stepper::checks_trial_end)>>
+    : std::bool_constant<Stepper::checks_trial_end> {};
 
 template <class Stepper, class State, class = void>
 struct HasStiffnessTest : std::false_type {};

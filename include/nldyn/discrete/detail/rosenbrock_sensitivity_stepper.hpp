@@ -39,6 +39,7 @@ class RosenbrockSensitivityStepper {
   static constexpr bool adaptive = Base::adaptive;
   static constexpr int controller_order = Base::controller_order;
   static constexpr ControllerDefaults controller_defaults = Base::controller_defaults;
+  static constexpr bool checks_trial_end = Base::checks_trial_end;
 
   RosenbrockSensitivityStepper(const IntegrateOptions<Scalar>& options, const State& x0,
                                const Model& model, const typename Model::Input& u, const Scalar& t0,
@@ -83,6 +84,13 @@ class RosenbrockSensitivityStepper {
     Tangent estimate_tangent;
     Duals::derivatives(estimate, estimate_tangent);
     return record_.error(state_error, estimate_tangent);
+  }
+
+  /// The state's end check (rosenbrock.hpp), so that the run takes the steps of integrate.
+  template <class System>
+  Scalar end_error(System& system, const Scalar& t, const State& x, const Scalar& h,
+                   const Scalar& t_new, const State& x_new, IntegrationStatistics& stats) {
+    return base_.end_error(system, t, x, h, t_new, x_new, stats);
   }
 
   /// Differentiates the step if the error test did not, and refuses a non-finite tangent.

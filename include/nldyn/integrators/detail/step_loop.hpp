@@ -153,9 +153,22 @@ IntegrationResult<State> step_loop_with(Stepper& stepper, System& system, const 
       const bool solved = stepper.attempt(system, t, x, signed_h, x_new, work);
       bool finite = solved && finite_state(x_new);
       if constexpr (adaptive) {
-        const Scalar err = finite ? stepper.error(signed_h, x, x_new) : Scalar(0);
+        Scalar err = finite ? stepper.error(signed_h, x, x_new) : Scalar(0);
         // err <= 1 is false for NaN, and err >= 0, so it also says that err is finite.
         bool accepted = finite && err <= Scalar(1) && inside_domain(system, x_new);
+        if constexpr (ChecksTrialEnd<Stepper>::value) {
+          if (accepted) {
+            const Scalar end_err = stepper.end_error(system, t, x, signed_h, t_new, x_new, work);
+            if (!(end_err <= Scalar(1))) {
+              accepted = false;
+              if (is_finite(end_err)) {
+                err = end_err;
+              } else {
+                finite = false;
+              }
+            }
+          }
+        }
         if (accepted) {
           finite = accepted = stepper.complete(system, t, x, signed_h, t_new, x_new, last,
                                                output_times.pending_before(t_new), work);

@@ -18,6 +18,7 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <type_traits>
 
 #include <Eigen/Core>
@@ -167,6 +168,7 @@ class Rosenbrock {
     static constexpr bool adaptive = true;
     static constexpr int controller_order = Rosenbrock::controller_order;
     static constexpr ControllerDefaults controller_defaults = Rosenbrock::controller_defaults;
+    static constexpr bool checks_trial_end = true;
 
     Stepper(const IntegrateOptions<Scalar>& options, const State& x0)
         : tolerances_(options, x0.size()),
@@ -176,7 +178,8 @@ class Rosenbrock {
           lu_(x0.size()),
           f0_(x0.size()),
           f_end_(x0.size()),
-          dfdt_(x0.size()) {}
+          dfdt_(x0.size()),
+          jacobian_end_(x0.size(), x0.size()) {}
 
     const ErrorTolerances<State>& tolerances() const { return tolerances_; }
     const State& start_derivative() const { return f0_; }
@@ -187,14 +190,20 @@ class Rosenbrock {
       f0_ = system(t, x);
       ++stats.rhs_evaluations;
       derivatives_current_ = false;
+      jacobian_ahead_ = false;
+      end_evaluated_ = false;
       return all_finite(f0_);
     }
 
     template <class System>
     EIGEN_ALWAYS_INLINE bool attempt(System& system, const Scalar& t, const State& x,
                                      const Scalar& h, State& x_new, IntegrationStatistics& stats) {
+      end_evaluated_ = false;
       if (!derivatives_current_) {
-        detail::system_jacobian(system, t, x, f0_, h, increments_, jacobian_, stats);
+        if (!jacobian_ahead_) {
+          detail::system_jacobian(system, t, x, f0_, h, increments_, jacobian_, stats);
+        }
+        jacobian_ahead_ = false;
         detail::system_time_derivative(system, t, x, f0_, dfdt_, stats);
         derivatives_current_ = true;
       }
@@ -228,13 +237,49 @@ class Rosenbrock {
       return error_norm(u_, x, x_new, tolerances_);
     }
 
-    /// F at the new point starts the next step; the interpolant does not need it.
+    /// The check of a trial's end (stepper.hpp), after error() passed. Every stage of a
+    /// Rosenbrock step sees F only through W^-1, with J from the step's start: where the
+    /// stiffness falls within a long step (a stiff phase that ends), that W damps every stage
+    /// and the embedded estimate with them, and a step whose end is far off passes error().
+    /// This evaluates F and J at the end, which the next step needs anyway (J is kept for it),
+    /// and measures there the defect of the dense output, d = h F(t_new, x_new) - h x'(t_new)
+    /// with h x'(t_new) = x_new - x - (D2 + D3 + D4), filtered with the end's own W = I -
+    /// gamma h J_end through the lower bound ||W^-1 d|| >= ||d|| / ||W||_inf. The defect is of
+    /// the order of the local error (dense output of order p - 1), so a step is rejected only
+    /// when it exceeds the tolerances tenfold. NaN when F at the end is not finite.
+    template <class System>
+    Scalar end_error(System& system, const Scalar& /*t*/, const State& x, const Scalar& h,
+                     const Scalar& t_new, const State& x_new, IntegrationStatistics& stats) {
+      using Real = real_scalar_t<Scalar>;
+      f_end_ = system(t_new, x_new);
+      ++stats.rhs_evaluations;
+      if (!all_finite(f_end_)) return Scalar(std::numeric_limits<Real>::quiet_NaN());
+      detail::system_jacobian(system, t_new, x_new, f_end_, h, increments_, jacobian_end_, stats);
+      end_evaluated_ = true;
+      State defect = h * f_end_ - (x_new - x);
+      for (std::size_t i = 0; i < static_cast<std::size_t>(stages); ++i) {
+        Real weight = static_cast<Real>(Tableau::dense2[i]) + static_cast<Real>(Tableau::dense3[i]);
+        if constexpr (detail::HasThirdDenseTerm<Tableau>::value) {
+          weight += static_cast<Real>(Tableau::dense4[i]);
+        }
+        if (weight != 0) defect += weight * u_[i];
+      }
+      w_ = (-h * static_cast<Real>(Tableau::gamma)) * jacobian_end_;
+      w_.diagonal().array() += Scalar(1);
+      const Scalar w_norm = w_.cwiseAbs().rowwise().sum().maxCoeff();
+      // A non-finite J at the end leaves the bound at 0: the next attempt's pivots see it.
+      if (!is_finite(w_norm)) return Scalar(0);
+      return tolerances_.norm(defect, x, x_new) / (Real(10) * w_norm);
+    }
+
+    /// F at the new point starts the next step (end_error evaluated it); the interpolant does
+    /// not need it.
     template <class System>
     EIGEN_ALWAYS_INLINE bool complete(System& system, const Scalar& /*t*/, const State& /*x*/,
                                       const Scalar& /*h*/, const Scalar& t_new, const State& x_new,
                                       bool last, bool /*interpolate*/,
                                       IntegrationStatistics& stats) {
-      if (last) return true;
+      if (end_evaluated_ || last) return true;
       f_end_ = system(t_new, x_new);
       ++stats.rhs_evaluations;
       return all_finite(f_end_);
@@ -251,6 +296,11 @@ class Rosenbrock {
     EIGEN_ALWAYS_INLINE void accept_step() {
       f0_ = f_end_;
       derivatives_current_ = false;
+      if (end_evaluated_) {
+        jacobian_.swap(jacobian_end_);
+        jacobian_ahead_ = true;
+        end_evaluated_ = false;
+      }
     }
 
     /// The stages U_i of the last attempt (forward sensitivities differentiate them).
@@ -266,7 +316,10 @@ class Rosenbrock {
     State f0_;
     State f_end_;
     State dfdt_;
+    Jacobian<State> jacobian_end_;      // dF/dx at the trial's end (end_error)
     bool derivatives_current_ = false;  // dF/dx and dF/dt belong to the step's start
+    bool jacobian_ahead_ = false;       // jacobian_ is dF/dx at the next step's start
+    bool end_evaluated_ = false;        // f_end_ and jacobian_end_ belong to this trial's end
   };
 };
 

@@ -49,6 +49,8 @@ class StiffnessSwitching {
                   "nldyn::StiffnessSwitching: the non-stiff method needs a stiffness test");
     static constexpr bool adaptive = true;
     static constexpr bool owns_step_size = true;
+    static constexpr bool checks_trial_end =
+        detail::ChecksTrialEnd<Explicit>::value || detail::ChecksTrialEnd<Implicit>::value;
     /// The run starts with the non-stiff method: its order sets the initial step.
     static constexpr int controller_order = Explicit::controller_order;
     static constexpr ControllerDefaults controller_defaults = Explicit::controller_defaults;
@@ -91,6 +93,22 @@ class StiffnessSwitching {
 
     Scalar error(const Scalar& h, const State& x, const State& x_new) const {
       return stiff_ ? implicit_.error(h, x, x_new) : explicit_.error(h, x, x_new);
+    }
+
+    /// The end check of the method in use, where it has one (stepper.hpp); else 0.
+    template <class System>
+    Scalar end_error(System& system, const Scalar& t, const State& x, const Scalar& h,
+                     const Scalar& t_new, const State& x_new, IntegrationStatistics& stats) {
+      if (stiff_) {
+        if constexpr (detail::ChecksTrialEnd<Implicit>::value) {
+          return implicit_.end_error(system, t, x, h, t_new, x_new, stats);
+        }
+      } else {
+        if constexpr (detail::ChecksTrialEnd<Explicit>::value) {
+          return explicit_.end_error(system, t, x, h, t_new, x_new, stats);
+        }
+      }
+      return Scalar(0);
     }
 
     template <class System>

@@ -246,7 +246,9 @@ class Rosenbrock {
     /// with h x'(t_new) = x_new - x - (D2 + D3 + D4), filtered with the end's own W = I -
     /// gamma h J_end through the lower bound ||W^-1 d|| >= ||d|| / ||W||_inf. The defect is of
     /// the order of the local error (dense output of order p - 1), so a step is rejected only
-    /// when it exceeds the tolerances tenfold. NaN when F at the end is not finite.
+    /// when it exceeds the tolerances tenfold. Where no row of J changed by more than a
+    /// quarter over the step, the start's W fits the end too and the check is skipped (0). NaN
+    /// when F at the end is not finite.
     template <class System>
     Scalar end_error(System& system, const Scalar& /*t*/, const State& x, const Scalar& h,
                      const Scalar& t_new, const State& x_new, IntegrationStatistics& stats) {
@@ -256,6 +258,7 @@ class Rosenbrock {
       if (!all_finite(f_end_)) return Scalar(std::numeric_limits<Real>::quiet_NaN());
       detail::system_jacobian(system, t_new, x_new, f_end_, h, increments_, jacobian_end_, stats);
       end_evaluated_ = true;
+      if (!jacobian_changed(jacobian_, jacobian_end_)) return Scalar(0);
       State defect = h * f_end_ - (x_new - x);
       for (std::size_t i = 0; i < static_cast<std::size_t>(stages); ++i) {
         Real weight = static_cast<Real>(Tableau::dense2[i]) + static_cast<Real>(Tableau::dense3[i]);
@@ -270,6 +273,17 @@ class Rosenbrock {
       // A non-finite J at the end leaves the bound at 0: the next attempt's pivots see it.
       if (!is_finite(w_norm)) return Scalar(0);
       return tolerances_.norm(defect, x, x_new) / (Real(10) * w_norm);
+    }
+
+    /// Whether some row of dF/dx changed over the step by more than a quarter of its size (in
+    /// the 1-norm of the row), or is not finite.
+    static bool jacobian_changed(const Jacobian<State>& start, const Jacobian<State>& end) {
+      using Real = real_scalar_t<Scalar>;
+      for (Eigen::Index i = 0; i < start.rows(); ++i) {
+        const Scalar change = (end.row(i) - start.row(i)).cwiseAbs().sum();
+        if (!(change <= Real(0.25) * start.row(i).cwiseAbs().sum())) return true;
+      }
+      return false;
     }
 
     /// F at the new point starts the next step (end_error evaluated it); the interpolant does

@@ -126,6 +126,13 @@ endif()
 add_test(NAME nldyn_stiff_test_set COMMAND nldyn_stiff_test_set --quick)
 set_tests_properties(nldyn_stiff_test_set PROPERTIES LABELS benchmark)
 
+# Changing stiffness: each stiff method's worst error on a falling and a window profile (counts).
+nldyn_add_benchmark(nldyn_stiffness_window SOURCES stiffness_window.cpp NO_SMOKE_TEST
+                    NOT_GOOGLE_BENCHMARK)
+target_include_directories(nldyn_stiffness_window PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+add_test(NAME nldyn_stiffness_window COMMAND nldyn_stiffness_window)
+set_tests_properties(nldyn_stiffness_window PROPERTIES LABELS benchmark)
+
 # The kernels that callgrind.sh counts instructions of; smoke-tested with a few steps.
 nldyn_add_benchmark(nldyn_rk4_kernels SOURCES rk4_kernels.cpp NO_SMOKE_TEST NOT_GOOGLE_BENCHMARK
                     LIBRARIES nldyn_bench_plain_scalar)

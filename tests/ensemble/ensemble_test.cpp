@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -253,6 +254,105 @@ TEST_CASE("An exception from user code is rethrown for the lowest member that th
   for (std::size_t i = 0; i < after.size(); ++i) CHECK(same_result(after[i], reference[i]));
 }
 
+// The message `integrate` alone gives for `problem`, which must throw std::invalid_argument.
+template <class Problem>
+std::string refusal_alone(const Problem& problem, double t1,
+                          const nldyn::IntegrateOptions<>& options) {
+  try {
+    (void)nldyn::integrate(nldyn::DormandPrince54{}, problem.system, problem.x0, 0.0, t1,
+                           problem.options ? *problem.options : options);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST_CASE("A member's invalid argument is a std::invalid_argument and an EnsembleMemberError",
+          "[ensemble]") {
+  // Member 21 has a NaN x0, member 9 a negative rtol of its own: both refused by `integrate`.
+  auto build = [](std::int64_t i) {
+    auto problem = duffing_member(i);
+    nldyn::IntegrateOptions<> own;
+    own.rtol = i == 9 ? -1.0 : 1e-6;
+    State x0 = problem.x0;
+    if (i == 21) x0[0] = std::numeric_limits<double>::quiet_NaN();
+    return nldyn::ensemble_problem(problem.system, x0, own);
+  };
+  const nldyn::IntegrateOptions<> options;
+  const std::string original = refusal_alone(build(9), 5.0, options);
+  REQUIRE(original.find("rtol") != std::string::npos);
+  REQUIRE(!refusal_alone(build(21), 5.0, options).empty());
+  nldyn::ThreadPool pool(3);
+  for (const int threads : kThreadCounts) {
+    nldyn::EnsembleOptions ensemble;
+    ensemble.threads = threads;
+    ensemble.chunk_size = 2;
+    INFO("threads " << threads);
+    const auto run_full = [&] {
+      (void)nldyn::integrate_ensemble(nldyn::DormandPrince54{}, kMembers, build, 0.0, 5.0, options,
+                                      ensemble);
+    };
+    const auto run_final = [&] {
+      (void)nldyn::integrate_ensemble_final(nldyn::DormandPrince54{}, kMembers, build, 0.0, 5.0,
+                                            options, ensemble);
+    };
+    for (const auto& run : {std::function<void()>(run_full), std::function<void()>(run_final)}) {
+      // Caught as bad input, the message naming the member and the original rule.
+      try {
+        run();
+        FAIL("no exception");
+      } catch (const std::invalid_argument& e) {
+        CHECK(std::string(e.what()) == "nldyn::integrate_ensemble: member 9 threw: " + original);
+        const auto* member_error = dynamic_cast<const nldyn::EnsembleMemberError*>(&e);
+        REQUIRE(member_error != nullptr);
+        CHECK(member_error->member() == 9);
+      }
+      // Caught as a member failure, the original nested.
+      try {
+        run();
+        FAIL("no exception");
+      } catch (const nldyn::EnsembleMemberError& e) {
+        CHECK(e.member() == 9);
+        CHECK(std::string(e.what()).find("member 9 threw: " + original) != std::string::npos);
+        CHECK(dynamic_cast<const nldyn::EnsembleMemberInvalidArgument*>(&e) != nullptr);
+        CHECK(dynamic_cast<const std::runtime_error*>(&e) == nullptr);
+        try {
+          std::rethrow_if_nested(e);
+          FAIL("nothing nested");
+        } catch (const std::invalid_argument& nested) {
+          CHECK(nested.what() == original);
+          CHECK(dynamic_cast<const nldyn::EnsembleMemberError*>(&nested) == nullptr);
+        }
+      }
+    }
+    // On a pool the caller passes: the same member.
+    CHECK_THROWS_WITH(nldyn::integrate_ensemble_final(pool, nldyn::DormandPrince54{}, kMembers,
+                                                      build, 0.0, 5.0, options, ensemble),
+                      nldyn::test::ContainsText("member 9 threw: " + original));
+  }
+  // An exception that is not an invalid argument stays a std::runtime_error only.
+  auto throwing = [&](std::int64_t i) {
+    auto problem = duffing_member(i);
+    auto inner = problem.system;
+    auto system = [inner, i](double t, const State& x) {
+      if (i == 4) throw std::domain_error("rhs failed");
+      return inner(t, x);
+    };
+    return nldyn::ensemble_problem(system, problem.x0);
+  };
+  try {
+    (void)nldyn::integrate_ensemble(pool, nldyn::DormandPrince54{}, kMembers, throwing, 0.0, 5.0,
+                                    options);
+    FAIL("no exception");
+  } catch (const nldyn::EnsembleMemberError& e) {
+    CHECK(e.member() == 4);
+    CHECK(dynamic_cast<const nldyn::EnsembleMemberRuntimeError*>(&e) != nullptr);
+    CHECK(dynamic_cast<const std::invalid_argument*>(&e) == nullptr);
+    CHECK(dynamic_cast<const std::runtime_error*>(&e) != nullptr);
+    CHECK_THROWS_AS(std::rethrow_if_nested(e), std::domain_error);
+  }
+}
+
 TEST_CASE("Progress is reported from one thread at a time, increasing, ending at N", "[ensemble]") {
   for (const int threads : kThreadCounts) {
     std::vector<std::pair<std::int64_t, std::int64_t>> calls;
@@ -325,6 +425,14 @@ TEST_CASE("Ensemble arguments are validated", "[ensemble]") {
   CHECK_THROWS_WITH(
       run(5), nldyn::test::ContainsText("thread count = -2") && nldyn::test::ContainsText(">= 0"));
   CHECK_THROWS_AS(nldyn::ThreadPool(-1), std::invalid_argument);
+  // Refused in the forms that take a pool too (whose size is used instead).
+  nldyn::ThreadPool pool(2);
+  CHECK_THROWS_WITH(nldyn::integrate_ensemble_final(pool, nldyn::DormandPrince54{}, 5,
+                                                    duffing_member, 0.0, 1.0, options, ensemble),
+                    nldyn::test::ContainsText("thread count = -2"));
+  CHECK_THROWS_WITH(nldyn::integrate_ensemble(pool, nldyn::DormandPrince54{}, 5, duffing_member,
+                                              0.0, 1.0, options, ensemble),
+                    nldyn::test::ContainsText("thread count = -2"));
   ensemble.threads = 1;
   ensemble.chunk_size = -1;
   CHECK_THROWS_WITH(run(5), nldyn::test::ContainsText("chunk_size = -1"));

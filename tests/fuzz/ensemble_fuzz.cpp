@@ -15,8 +15,9 @@
 //     call.
 //   - Otherwise, when the builder (an invalid parameter) or `integrate` (an invalid x0, t0,
 //     t1 or option) throws for some member: EnsembleMemberError naming the lowest such member,
-//     whatever the thread count, with that member's exception nested (same message as the
-//     member alone gives).
+//     whatever the thread count, that is also a std::invalid_argument
+//     (EnsembleMemberInvalidArgument), with that member's exception nested (same message as
+//     the member alone gives).
 //   - Otherwise every member's result is, bit for bit, what `integrate` returns for that
 //     member alone (same_result: status, end, failure time, samples, events, work), on one
 //     thread and on several; the final-state form keeps the same end; a member that failed
@@ -106,8 +107,8 @@ void check_progress(const Progress& progress, std::int64_t members) {
       "progress: the last call is not (total, total)");
 }
 
-// Runs `run()`, which must throw EnsembleMemberError for member `member` with a nested
-// std::invalid_argument whose message is `message`.
+// Runs `run()`, which must throw EnsembleMemberError for member `member`, a
+// std::invalid_argument, with a nested std::invalid_argument whose message is `message`.
 template <class Run>
 void expect_member_error(Run&& run, std::int64_t member, const std::string& message) {
   try {
@@ -119,6 +120,9 @@ void expect_member_error(Run&& run, std::int64_t member, const std::string& mess
     NLDYN_FUZZ_CHECK(
         std::string(error.what()).find("member " + std::to_string(member)) != std::string::npos,
         std::string("EnsembleMemberError's message names no member: ") + error.what());
+    NLDYN_FUZZ_CHECK(
+        dynamic_cast<const std::invalid_argument*>(&error) != nullptr,
+        std::string("a member's invalid argument is no std::invalid_argument: ") + error.what());
     try {
       std::rethrow_if_nested(error);
     } catch (const std::invalid_argument& nested) {
@@ -142,6 +146,8 @@ void expect_refusal(Run&& run) {
   try {
     run();
   } catch (const std::invalid_argument& error) {
+    NLDYN_FUZZ_CHECK(dynamic_cast<const nldyn::EnsembleMemberError*>(&error) == nullptr,
+                     std::string("an invalid ensemble argument blamed a member: ") + error.what());
     nldyn::fuzz::check_refusal(error, "nldyn");
     return;
   }

@@ -12,8 +12,9 @@ namespace nldyn {
 
 /// Options of `integrate_ensemble` (integrate_ensemble.hpp).
 struct EnsembleOptions {
-  /// Threads, the caller included; 0 means std::thread::hardware_concurrency. Ignored when
-  /// the ensemble runs on a ThreadPool the caller passes.
+  /// Threads, the caller included; 0 means std::thread::hardware_concurrency. Must be >= 0
+  /// in every form: a negative value is refused (std::invalid_argument) even when the
+  /// ensemble runs on a ThreadPool the caller passes, whose size is then used instead.
   int threads = 0;
   /// Members per task claimed from the shared counter; 0 chooses it (ensemble_chunk_size).
   std::int64_t chunk_size = 0;

@@ -26,7 +26,10 @@
 ///   and last good point; the others go on.
 /// - When user code throws for a member, the members before it still run, and the ensemble
 ///   throws EnsembleMemberError for the lowest-indexed member that threw, the original
-///   nested: the same member whatever the schedule. The pool stays usable.
+///   nested: the same member whatever the schedule. The pool stays usable. A member's
+///   std::invalid_argument (a bad x0, t0, t1 or option) arrives as
+///   EnsembleMemberInvalidArgument, a std::invalid_argument; anything else as
+///   EnsembleMemberRuntimeError, a std::runtime_error.
 /// - The final-state form allocates nothing per member for fixed-size states, no t_eval, no
 ///   record_steps and no located events: one allocation for the results, plus the threads
 ///   when no pool is passed.
@@ -193,11 +196,13 @@ std::vector<Result> run_ensemble(ThreadPool& pool, const Method& method, std::in
     const std::int64_t member = first_error.load();
     try {
       std::rethrow_exception(error);
+    } catch (const std::invalid_argument& e) {
+      std::throw_with_nested(EnsembleMemberInvalidArgument(member, e.what()));
     } catch (const std::exception& e) {
-      std::throw_with_nested(EnsembleMemberError(member, e.what()));
+      std::throw_with_nested(EnsembleMemberRuntimeError(member, e.what()));
     } catch (...) {
       std::throw_with_nested(
-          EnsembleMemberError(member, "an exception not derived from std::exception"));
+          EnsembleMemberRuntimeError(member, "an exception not derived from std::exception"));
     }
   }
   progress.finish();
@@ -212,7 +217,8 @@ std::vector<Result> run_ensemble(ThreadPool& pool, const Method& method, std::in
 /// IntegrationResult (trajectory, t_eval samples, events) by index. `build` is called from
 /// several threads at once with distinct indices and must not modify shared state; so are the
 /// systems it returns. Throws std::invalid_argument for members < 0 or bad ensemble options,
-/// EnsembleMemberError when user code threw for a member.
+/// EnsembleMemberError (EnsembleMemberInvalidArgument or EnsembleMemberRuntimeError) when a
+/// member's user code or its `integrate` threw.
 template <class Method, class Build, class Scalar, class... Events>
 auto integrate_ensemble(ThreadPool& pool, const Method& method, std::int64_t members,
                         const Build& build, const Scalar& t0, const Scalar& t1,

@@ -91,7 +91,7 @@ nldyn_add_test(ensemble_test ensemble/ensemble_test.cpp)
 # The batch layer (include/nldyn/batch), built when xsimd is found.
 if(TARGET nldyn::batch)
   nldyn_add_test(batch_test batch/batch_test.cpp batch/batch_threads_test.cpp
-                 batch/batch_step_jacobians_test.cpp
+                 batch/batch_step_jacobians_test.cpp batch/batch_domain_test.cpp
                  batch/rl_env_test.cpp)
   target_link_libraries(batch_test PRIVATE nldyn::batch)
   # The batch on a thread pool joins the concurrency tests, so that the tsan preset runs it.

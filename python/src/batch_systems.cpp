@@ -205,7 +205,7 @@ void bind_batch_systems(py::module_& m) {
           "The held inputs, (input_dim, N): a writable view.")
       .def_property_readonly(
           "status", [](py::object self) { return self.cast<AnyBatch&>().status(self); },
-          "Per system: 0 ok, 1 a step gave a non-finite state (write 0 to step it again).")
+          "Per system: 0 ok, 1 non-finite, 2 left the model's domain (write 0 to step it again).")
       .def_property_readonly("num_systems", &AnyBatch::size)
       .def_property_readonly("state_dim", &AnyBatch::state_dim)
       .def_property_readonly("method", &AnyBatch::method);

@@ -15,10 +15,13 @@
 //   - A system not stepped (inactive, or its status not ok) keeps x, status, A, B and P bit
 //     for bit. A stepped system that ends ok has a finite x (and A, B, P); one that fails
 //     keeps its last finite state (step: x finite, or the start state if the first step
-//     failed; step_and_jacobians: the start state, A, B and P unchanged).
+//     failed; step_and_jacobians: the start state, A, B and P unchanged); one that left the
+//     model's domain (domain_left, the softening spring's |a y| < 1) keeps its last state
+//     inside it (or the start state).
 //   - Each stepped system equals the scalar path on its own system (batch_test.cpp's
-//     reference: the scalar stepper step by step, stopped at the first non-finite state;
-//     for step_and_jacobians the scalar DiscretizedModel): bit for bit, statuses included,
+//     reference: the scalar stepper step by step, stopped at the first non-finite state or
+//     the first outside the domain, as DiscretizedModel stops; for step_and_jacobians the
+//     scalar DiscretizedModel): bit for bit, statuses (non_finite or domain_left) included,
 //     for the models without transcendental functions (Duffing, the hardening spring with
 //     viscous friction: the pack arithmetic rounds as the scalar one, and neither build
 //     contracts a * b + c); for the others, whose packs' sin, cos, exp and tanh differ from
@@ -28,8 +31,6 @@
 //     else (a few ulp decide an overflow only within a few ulp of it). Out of the envelope
 //     over several steps the distance is not bounded (the steps amplify it), so it is not
 //     compared.
-//   - The scalar DiscretizedModel refuses a state outside the model's domain (the softening
-//     spring's |a y| < 1); the batch does not check domains: such a step is not compared.
 
 #include <cmath>
 #include <cstddef>
@@ -211,6 +212,36 @@ int call_batch(Batch<Model>& s, const Call& call) {
   }
 }
 
+// False when the model declares a domain and x lies outside it.
+template <class Model>
+bool inside(const Model& model, const typename Model::State& x) {
+  if constexpr (nldyn::has_domain_v<Model>) {
+    return model.in_domain(x);
+  } else {
+    (void)model;
+    (void)x;
+    return true;
+  }
+}
+
+// The lane status DiscretizedModel's status stands for.
+LaneStatus lane_status(nldyn::IntegrationStatus status) {
+  switch (status) {
+    case nldyn::IntegrationStatus::success:
+      return LaneStatus::ok;
+    case nldyn::IntegrationStatus::domain_left:
+      return LaneStatus::domain_left;
+    default:
+      return LaneStatus::non_finite;
+  }
+}
+
+std::string status_name(LaneStatus status) {
+  return status == LaneStatus::ok           ? "ok"
+         : status == LaneStatus::non_finite ? "non_finite"
+                                            : "domain_left";
+}
+
 // One stepped system of a `step` call against the scalar path.
 template <class Method, class Model>
 void compare_step(const Batch<Model>& s, int i, const typename Model::State& x0, const Call& call,
@@ -219,34 +250,48 @@ void compare_step(const Batch<Model>& s, int i, const typename Model::State& x0,
   const auto& model = s.models[static_cast<std::size_t>(i)];
   const auto u = s.u.get(i);
   State reference = x0;
-  bool failed = false;
+  LaneStatus expected = LaneStatus::ok;
   for (int k = 0; k < call.steps; ++k) {
     const State next = nldyn::test::scalar_steps<Method>(model, reference, u, call.dt, 1);
     if (!nldyn::fuzz::finite_vector(next)) {
-      failed = true;
+      expected = LaneStatus::non_finite;
+      break;
+    }
+    if (!inside(model, next)) {
+      expected = LaneStatus::domain_left;
       break;
     }
     reference = next;
   }
-  const bool batch_failed = s.status[static_cast<std::size_t>(i)] != LaneStatus::ok;
+  const LaneStatus status = s.status[static_cast<std::size_t>(i)];
   const State x = s.x.get(i);
   const std::string lane = "system " + std::to_string(i) + ": ";
+  const std::string statuses =
+      " (batch " + status_name(status) + ", scalar path " + status_name(expected) + ")";
   if (exact_model<Model>()) {
-    NLDYN_FUZZ_CHECK(batch_failed == failed, lane +
-                                                 "the batch and the scalar path disagree on "
-                                                 "the failure (exact model)");
+    NLDYN_FUZZ_CHECK(status == expected, lane +
+                                             "the batch and the scalar path disagree on "
+                                             "the failure (exact model)" +
+                                             statuses);
     NLDYN_FUZZ_CHECK(same_matrix(x, reference),
                      lane + "the state differs from the scalar path's (exact model)");
   } else if (envelope && (call.steps == 1 || (call.dt <= 0.01 && call.steps <= 50))) {
-    NLDYN_FUZZ_CHECK(!failed && !batch_failed, lane + "a failure inside the tests' envelope");
+    // Leaving the domain is no failure of the arithmetic: both paths stop at the same step.
+    NLDYN_FUZZ_CHECK(expected != LaneStatus::non_finite && status != LaneStatus::non_finite,
+                     lane + "a failure inside the tests' envelope" + statuses);
+    NLDYN_FUZZ_CHECK(
+        status == expected,
+        lane + "the batch and the scalar path disagree on leaving the domain" + statuses);
     const double bound =
         call.steps == 1 ? nldyn::test::kOneStepUlpBound : nldyn::test::kLaneUlpBound;
     const double distance = worst_ulps(x, reference);
     NLDYN_FUZZ_CHECK(distance <= bound, lane + "the state is " + std::to_string(distance) +
                                             " ulps from the scalar path's");
   } else if (call.steps == 1) {
-    NLDYN_FUZZ_CHECK(batch_failed == failed,
-                     lane + "the batch and the scalar path disagree on the failure of one step");
+    NLDYN_FUZZ_CHECK(status == expected, lane +
+                                             "the batch and the scalar path disagree on the "
+                                             "failure of one step" +
+                                             statuses);
   }
 }
 
@@ -267,24 +312,33 @@ void compare_jacobians(const Batch<Model>& s, int i, const typename Model::State
     reference.A = without_p.A;
     reference.B = without_p.B;
   }
-  if (reference.status == nldyn::IntegrationStatus::domain_left) return;
-  const bool batch_ok = s.status[static_cast<std::size_t>(i)] == LaneStatus::ok;
+  const LaneStatus status = s.status[static_cast<std::size_t>(i)];
+  const LaneStatus expected = lane_status(reference.status);
+  const bool batch_ok = status == LaneStatus::ok;
   const std::string lane = "system " + std::to_string(i) + ": ";
+  const std::string statuses = " (batch " + status_name(status) + ", DiscretizedModel " +
+                               nldyn::to_string(reference.status) + ")";
   const auto x = s.x.get(i);
   const auto a = s.a.get(i);
   const auto b = s.b.get(i);
   const auto p = s.p.get(i);
   if (exact_model<Model>()) {
-    NLDYN_FUZZ_CHECK(batch_ok == reference.ok(),
-                     lane + "the batch and DiscretizedModel disagree on the failure (" +
-                         nldyn::to_string(reference.status) + ", exact model)");
+    NLDYN_FUZZ_CHECK(
+        status == expected,
+        lane + "the batch and DiscretizedModel disagree on the failure (exact model)" + statuses);
     if (batch_ok) {
       NLDYN_FUZZ_CHECK(same_matrix(x, reference.x) && same_matrix(a, reference.A) &&
                            same_matrix(b, reference.B) && (!with_p || same_matrix(p, reference.P)),
                        lane + "x+, A, B or P differ from DiscretizedModel's (exact model)");
     }
   } else if (envelope && call.steps <= 3) {
-    NLDYN_FUZZ_CHECK(batch_ok && reference.ok(), lane + "a failure inside the tests' envelope");
+    // Leaving the domain is no failure of the arithmetic: both stop at the same substep.
+    NLDYN_FUZZ_CHECK(status != LaneStatus::non_finite && expected != LaneStatus::non_finite,
+                     lane + "a failure inside the tests' envelope" + statuses);
+    NLDYN_FUZZ_CHECK(
+        status == expected,
+        lane + "the batch and DiscretizedModel disagree on leaving the domain" + statuses);
+    if (!batch_ok) return;  // x, A, B and P kept: checked by run_call
     double distance = std::max(
         {worst_ulps(x, reference.x), worst_ulps(a, reference.A), worst_ulps(b, reference.B)});
     if (with_p) distance = std::max(distance, worst_ulps(p, reference.P));
@@ -292,9 +346,9 @@ void compare_jacobians(const Batch<Model>& s, int i, const typename Model::State
         distance <= nldyn::test::kStepJacobianUlpBound,
         lane + "x+, A, B or P are " + std::to_string(distance) + " ulps from DiscretizedModel's");
   } else if (call.steps == 1) {
-    NLDYN_FUZZ_CHECK(batch_ok == reference.ok(),
-                     lane + "the batch and DiscretizedModel disagree on the failure of one step (" +
-                         nldyn::to_string(reference.status) + ")");
+    NLDYN_FUZZ_CHECK(
+        status == expected,
+        lane + "the batch and DiscretizedModel disagree on the failure of one step" + statuses);
   }
 }
 
@@ -344,6 +398,12 @@ void run_call(Batch<Model>& s, const Call& call, bool tame_parameters) {
     }
     const bool ok = s.status[k] == LaneStatus::ok;
     newly_failed += ok ? 0 : 1;
+    if (s.status[k] == LaneStatus::domain_left) {
+      NLDYN_FUZZ_CHECK(nldyn::has_domain_v<Model>,
+                       lane + "domain_left for a model without a domain");
+      NLDYN_FUZZ_CHECK(inside(s.models[k], s.x.get(i)) || same_lane(s.x, x0, i),
+                       lane + "domain_left, but not the last state inside the domain");
+    }
     if (call.kind == 0) {
       NLDYN_FUZZ_CHECK(same_lane(s.a, a0, i) && same_lane(s.b, b0, i) && same_lane(s.p, p0, i),
                        lane + "step changed A, B or P");

@@ -22,6 +22,7 @@
 #include "nldyn/batch/batch_stepper.hpp"
 #include "nldyn/batch/lane_chunk.hpp"
 #include "nldyn/batch/lane_status.hpp"
+#include "nldyn/core/model_traits.hpp"
 #include "nldyn/discrete/tangents/explicit_runge_kutta.hpp"
 #include "nldyn/discrete/tangents/structure_preserving.hpp"
 
@@ -93,14 +94,33 @@ int step_with_tangent(const BatchModel<Model>& model, BatchStates<Model::state_d
     const PackModel& chunk_model = model.chunk(chunk);
     typename PackModel::State y = xs;
     typename Layout::Matrix tangent = Layout::initial();
+    // Keeps, among `lanes`, those whose state (then whose tangent) is finite.
+    const auto finite_state = [&](auto& lanes) {
+      for (int c = 0; c < n; ++c) lanes = lanes & finite_lanes(y(c));
+    };
+    const auto finite_tangent = [&](auto& lanes) {
+      for (int c = 0; c < Layout::columns; ++c) {
+        for (int r = 0; r < n; ++r) lanes = lanes & finite_lanes(tangent(r, c));
+      }
+    };
+    auto finite = on;
+    DomainLanes<Model, Pack> left(false);
     for (int s = 0; s < substeps; ++s) {
       StepTangent<typename TangentMethod<Method>::type>::template advance<Columns>(
           chunk_model, us, h, y, tangent, options);
+      if constexpr (has_domain_v<Model>) {
+        // DiscretizedModel's order after each substep: a non-finite state, then a state
+        // outside the domain, then a non-finite tangent ends the step.
+        finite_state(finite);
+        const auto inside = finite & chunk_model.in_domain(y);
+        left = left | (finite & ~inside);
+        finite = inside;
+        finite_tangent(finite);
+      }
     }
-    auto finite = on;
-    for (int c = 0; c < n; ++c) finite = finite & finite_lanes(y(c));
-    for (int c = 0; c < Layout::columns; ++c) {
-      for (int r = 0; r < n; ++r) finite = finite & finite_lanes(tangent(r, c));
+    if constexpr (!has_domain_v<Model>) {
+      finite_state(finite);
+      finite_tangent(finite);
     }
     for (int c = 0; c < n; ++c) {
       store_lanes(xsimd::select(finite, y(c), xs(c)), x.component(c) + first, count);
@@ -116,9 +136,16 @@ int step_with_tangent(const BatchModel<Model>& model, BatchStates<Model::state_d
         }
       }
     }
-    const auto lost = on & ~finite;
+    auto lost = on & ~finite;
+    if constexpr (has_domain_v<Model>) {
+      lost = lost & ~left;
+      if (xsimd::any(left)) {
+        failed +=
+            record_failures<Pack, LaneStatus::domain_left>(left, status.data() + first, count);
+      }
+    }
     if (xsimd::any(lost)) {
-      failed += record_failures<Pack>(lost, status.data() + first, count);
+      failed += record_failures<Pack, LaneStatus::non_finite>(lost, status.data() + first, count);
     }
   }
   return failed;
@@ -130,8 +157,11 @@ int step_with_tangent(const BatchModel<Model>& model, BatchStates<Model::state_d
 /// `SemiImplicitEuler`) for every system, with its Jacobians: x_i <- Phi_dt(x_i; u_i, p_i),
 /// A_i = dx+/dx, B_i = dx+/du at the step's start. Systems that are inactive (`active` entry
 /// zero) or whose status is not `ok` keep their x, A and B; a system whose x+ or Jacobians
-/// would not be finite keeps them too and gets `LaneStatus::non_finite`. Returns the number of
-/// systems that failed in this call.
+/// would not be finite keeps them too and gets `LaneStatus::non_finite`, and for a model with
+/// a domain (`in_domain`) one whose state after a substep lies outside it keeps them and gets
+/// `LaneStatus::domain_left`, as DiscretizedModel's step ends with `domain_left` (its order:
+/// a non-finite state, a state outside, a non-finite tangent). Returns the number of systems
+/// that failed in this call.
 ///
 /// Throws std::invalid_argument on the conditions of `BatchStepper::step` (dt, substeps >= 1,
 /// sizes of x, u, status and active) and unless A and B hold N matrices; a call that throws

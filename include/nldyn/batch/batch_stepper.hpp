@@ -27,6 +27,7 @@
 #include "nldyn/batch/lane_chunk.hpp"
 #include "nldyn/batch/lane_status.hpp"
 #include "nldyn/core/errors.hpp"
+#include "nldyn/core/model_traits.hpp"
 #include "nldyn/ensemble/thread_pool.hpp"
 #include "nldyn/integrators/integration_result.hpp"
 #include "nldyn/integrators/steppers/explicit_runge_kutta.hpp"
@@ -92,8 +93,11 @@ class BatchStepper {
   /// x_i <- Phi_dt^steps(x_i; u_i, p_i). A system is stepped when its `active` entry is
   /// nonzero (all are when `active` is null) and its status is `ok`; the others do not
   /// change. A step that would give a non-finite state leaves the system at its last finite
-  /// state and sets its status to `non_finite`. `status` is resized to N when empty.
-  /// Returns the number of systems that failed in this call.
+  /// state and sets its status to `non_finite`; for a model with a domain (`in_domain`, such
+  /// as a softening spring's), a step that would give a finite state outside it leaves the
+  /// system at its last state inside and sets `domain_left`, at the step where `integrate`
+  /// with the same fixed step and a DiscretizedModel stop with `domain_left`. `status` is
+  /// resized to N when empty. Returns the number of systems that failed in this call.
   ///
   /// Throws std::invalid_argument unless dt is finite and > 0, steps >= 1, and `x`, `u`,
   /// `status` and `active` hold N entries; a call that throws changes nothing.
@@ -171,6 +175,7 @@ class BatchStepper {
       }
       const PackModel& m = model.chunk(chunk);
       typename Pack::batch_bool_type lost(false);
+      ::nldyn::batch::detail::DomainLanes<Model, Pack> left(false);
       for (int s = 0; s < steps; ++s) {
         State next;
         detail::step_chunk<Method>(m, xs, us, h, next);
@@ -181,6 +186,12 @@ class BatchStepper {
           finite = finite & ::nldyn::batch::detail::finite_lanes(next(c));
         }
         lost = lost | (on & ~finite);
+        if constexpr (has_domain_v<Model>) {
+          // As DiscretizedModel checks: a finite state outside the domain ends the lane.
+          const auto inside = finite & m.in_domain(next);
+          left = left | (finite & ~inside);
+          finite = inside;
+        }
         on = finite;
 #pragma GCC unroll 16
         for (int c = 0; c < Model::state_dim; ++c) xs(c) = xsimd::select(on, next(c), xs(c));
@@ -189,8 +200,16 @@ class BatchStepper {
       for (int c = 0; c < Model::state_dim; ++c) {
         ::nldyn::batch::detail::store_lanes(xs(c), x.component(c) + first, count);
       }
-      if (xsimd::any(lost))
-        failed += ::nldyn::batch::detail::record_failures<Pack>(lost, status.data() + first, count);
+      if (xsimd::any(lost)) {
+        failed += ::nldyn::batch::detail::record_failures<Pack, LaneStatus::non_finite>(
+            lost, status.data() + first, count);
+      }
+      if constexpr (has_domain_v<Model>) {
+        if (xsimd::any(left)) {
+          failed += ::nldyn::batch::detail::record_failures<Pack, LaneStatus::domain_left>(
+              left, status.data() + first, count);
+        }
+      }
     }
     return failed;
   }

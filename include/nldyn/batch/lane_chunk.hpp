@@ -6,17 +6,20 @@
 /// width) loaded into packs and stored back. A full chunk is one unaligned load or store per
 /// component; the last, partial chunk goes through a lane buffer, so that nothing before
 /// the first or past the last system is read or written. Also the lane-wise finiteness test
-/// the steppers report failures with, and the lanes' statuses read and written.
+/// the steppers report failures with, the lanes' statuses read and written, and the mask of
+/// the lanes that left the model's domain.
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include <xsimd/xsimd.hpp>
 
 #include "nldyn/batch/lane_status.hpp"
 #include "nldyn/batch/simd_scalar.hpp"
 #include "nldyn/core/always_inline.hpp"
+#include "nldyn/core/model_traits.hpp"
 
 namespace nldyn::batch::detail {
 
@@ -107,8 +110,19 @@ NLDYN_ALWAYS_INLINE typename Pack::batch_bool_type ok_lanes(const LaneStatus* st
   return active_lanes<Pack>(flags, count);
 }
 
-/// Marks the `lost` lanes non_finite; returns how many there are.
-template <class Pack>
+/// What stands for the mask of the lanes that left the domain when the model has none.
+struct NoLanes {
+  explicit constexpr NoLanes(bool /*lanes*/) {}
+};
+
+/// The mask of the lanes that left the domain of `Model` (has_domain_v: `in_domain`, a mask
+/// on packs), or NoLanes for a model without one, so that its step loops carry nothing more.
+template <class Model, class Pack>
+using DomainLanes =
+    std::conditional_t<has_domain_v<Model>, typename Pack::batch_bool_type, NoLanes>;
+
+/// Marks the `lost` lanes with `failure`; returns how many there are.
+template <class Pack, LaneStatus failure>
 int record_failures(const typename Pack::batch_bool_type& lost, LaneStatus* status, int count) {
   using Real = typename Pack::value_type;
   alignas(Pack::arch_type::alignment()) Real flags[Pack::size];
@@ -116,7 +130,7 @@ int record_failures(const typename Pack::batch_bool_type& lost, LaneStatus* stat
   int failed = 0;
   for (int lane = 0; lane < count; ++lane) {
     if (flags[lane] != Real(0)) {
-      status[lane] = LaneStatus::non_finite;
+      status[lane] = failure;
       ++failed;
     }
   }

@@ -277,8 +277,9 @@ class SofteningSpring {
     const Scalar y2 = y * y;
     return stiffness_ * y2 * (Scalar(2) - a2 * y2) / Scalar(4);
   }
-  /// |a y| < 1 (false for NaN).
-  bool in_domain(const Scalar& y) const {
+  /// |a y| < 1 (false for NaN): a bool, or lane by lane a mask when Scalar is a pack of lanes
+  /// (nldyn/batch/simd_scalar.hpp), so that the batch layer tests its lanes' domains.
+  auto in_domain(const Scalar& y) const {
     using std::abs;
     return abs(nonlinearity_ * y) < Scalar(1);
   }

@@ -149,10 +149,11 @@ class MassSpringBase
     return (u(0) - derived().friction_force(x, u)) * x(1);
   }
 
-  /// Whether x lies where the spring law holds (|a x1| < 1 for a softening spring). Present
-  /// only for springs with a limited domain, so integrators report `domain_left` for them.
+  /// Whether x lies where the spring law holds (|a x1| < 1 for a softening spring): a bool,
+  /// a mask of lanes for a pack scalar. Present only for springs with a limited domain, so
+  /// integrators and the batch layer report `domain_left` for them.
   template <class S = Spring, std::enable_if_t<S::has_domain, int> = 0>
-  bool in_domain(const State& x) const {
+  auto in_domain(const State& x) const {
     return spring_.in_domain(x(0));
   }
 

@@ -17,7 +17,7 @@
 //     keeps its last finite state (step: x finite, or the start state if the first step
 //     failed; step_and_jacobians: the start state, A, B and P unchanged); one that left the
 //     model's domain (domain_left, the softening spring's |a y| < 1) keeps its last state
-//     inside it (or the start state).
+//     inside it (or the start state), and one still ok lies inside it.
 //   - Each stepped system equals the scalar path on its own system (batch_test.cpp's
 //     reference: the scalar stepper step by step, stopped at the first non-finite state or
 //     the first outside the domain, as DiscretizedModel stops; for step_and_jacobians the
@@ -398,6 +398,9 @@ void run_call(Batch<Model>& s, const Call& call, bool tame_parameters) {
     }
     const bool ok = s.status[k] == LaneStatus::ok;
     newly_failed += ok ? 0 : 1;
+    // Every step's state is tested: a stepped system still ok lies inside the domain.
+    NLDYN_FUZZ_CHECK(!ok || inside(s.models[k], s.x.get(i)),
+                     lane + "ok, but outside the model's domain");
     if (s.status[k] == LaneStatus::domain_left) {
       NLDYN_FUZZ_CHECK(nldyn::has_domain_v<Model>,
                        lane + "domain_left for a model without a domain");

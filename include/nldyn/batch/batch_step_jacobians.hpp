@@ -22,6 +22,7 @@
 #include "nldyn/batch/batch_stepper.hpp"
 #include "nldyn/batch/lane_chunk.hpp"
 #include "nldyn/batch/lane_status.hpp"
+#include "nldyn/core/always_inline.hpp"
 #include "nldyn/core/model_traits.hpp"
 #include "nldyn/discrete/tangents/explicit_runge_kutta.hpp"
 #include "nldyn/discrete/tangents/structure_preserving.hpp"
@@ -54,6 +55,16 @@ void store_selected(const typename Pack::batch_bool_type& on, const Pack& value,
   double* target = matrices.entry(r, c) + first;
   const Pack old = load_lanes<Pack>(target, count);
   store_lanes(xsimd::select(on, value, old), target, count);
+}
+
+/// Keeps, among `lanes`, those in which every entry of `values` (a state, a tangent) is finite.
+template <class Mask, class Matrix>
+NLDYN_ALWAYS_INLINE void keep_finite(Mask& lanes, const Matrix& values) {
+  for (Eigen::Index c = 0; c < Matrix::ColsAtCompileTime; ++c) {
+    for (Eigen::Index r = 0; r < Matrix::RowsAtCompileTime; ++r) {
+      lanes = lanes & finite_lanes(values(r, c));
+    }
+  }
 }
 
 /// One step with its tangent for every active system whose status is ok; `parameters` is
@@ -94,33 +105,29 @@ int step_with_tangent(const BatchModel<Model>& model, BatchStates<Model::state_d
     const PackModel& chunk_model = model.chunk(chunk);
     typename PackModel::State y = xs;
     typename Layout::Matrix tangent = Layout::initial();
-    // Keeps, among `lanes`, those whose state (then whose tangent) is finite.
-    const auto finite_state = [&](auto& lanes) {
-      for (int c = 0; c < n; ++c) lanes = lanes & finite_lanes(y(c));
-    };
-    const auto finite_tangent = [&](auto& lanes) {
-      for (int c = 0; c < Layout::columns; ++c) {
-        for (int r = 0; r < n; ++r) lanes = lanes & finite_lanes(tangent(r, c));
-      }
-    };
     auto finite = on;
     DomainLanes<Model, Pack> left(false);
-    for (int s = 0; s < substeps; ++s) {
-      StepTangent<typename TangentMethod<Method>::type>::template advance<Columns>(
-          chunk_model, us, h, y, tangent, options);
-      if constexpr (has_domain_v<Model>) {
+    if constexpr (has_domain_v<Model>) {
+      for (int s = 0; s < substeps; ++s) {
+        StepTangent<typename TangentMethod<Method>::type>::template advance<Columns>(
+            chunk_model, us, h, y, tangent, options);
         // DiscretizedModel's order after each substep: a non-finite state, then a state
         // outside the domain, then a non-finite tangent ends the step.
-        finite_state(finite);
+        keep_finite(finite, y);
         const auto inside = finite & chunk_model.in_domain(y);
         left = left | (finite & ~inside);
         finite = inside;
-        finite_tangent(finite);
+        keep_finite(finite, tangent);
       }
-    }
-    if constexpr (!has_domain_v<Model>) {
-      finite_state(finite);
-      finite_tangent(finite);
+    } else {
+      for (int s = 0; s < substeps; ++s) {
+        StepTangent<typename TangentMethod<Method>::type>::template advance<Columns>(
+            chunk_model, us, h, y, tangent, options);
+      }
+      for (int c = 0; c < n; ++c) finite = finite & finite_lanes(y(c));
+      for (int c = 0; c < Layout::columns; ++c) {
+        for (int r = 0; r < n; ++r) finite = finite & finite_lanes(tangent(r, c));
+      }
     }
     for (int c = 0; c < n; ++c) {
       store_lanes(xsimd::select(finite, y(c), xs(c)), x.component(c) + first, count);

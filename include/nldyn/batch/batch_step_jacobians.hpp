@@ -22,6 +22,8 @@
 #include "nldyn/batch/batch_stepper.hpp"
 #include "nldyn/batch/lane_chunk.hpp"
 #include "nldyn/batch/lane_status.hpp"
+#include "nldyn/core/always_inline.hpp"
+#include "nldyn/core/model_traits.hpp"
 #include "nldyn/discrete/tangents/explicit_runge_kutta.hpp"
 #include "nldyn/discrete/tangents/structure_preserving.hpp"
 
@@ -53,6 +55,16 @@ void store_selected(const typename Pack::batch_bool_type& on, const Pack& value,
   double* target = matrices.entry(r, c) + first;
   const Pack old = load_lanes<Pack>(target, count);
   store_lanes(xsimd::select(on, value, old), target, count);
+}
+
+/// Keeps, among `lanes`, those in which every entry of `values` (a state, a tangent) is finite.
+template <class Mask, class Matrix>
+NLDYN_ALWAYS_INLINE void keep_finite(Mask& lanes, const Matrix& values) {
+  for (Eigen::Index c = 0; c < Matrix::ColsAtCompileTime; ++c) {
+    for (Eigen::Index r = 0; r < Matrix::RowsAtCompileTime; ++r) {
+      lanes = lanes & finite_lanes(values(r, c));
+    }
+  }
 }
 
 /// One step with its tangent for every active system whose status is ok; `parameters` is
@@ -93,14 +105,29 @@ int step_with_tangent(const BatchModel<Model>& model, BatchStates<Model::state_d
     const PackModel& chunk_model = model.chunk(chunk);
     typename PackModel::State y = xs;
     typename Layout::Matrix tangent = Layout::initial();
-    for (int s = 0; s < substeps; ++s) {
-      StepTangent<typename TangentMethod<Method>::type>::template advance<Columns>(
-          chunk_model, us, h, y, tangent, options);
-    }
     auto finite = on;
-    for (int c = 0; c < n; ++c) finite = finite & finite_lanes(y(c));
-    for (int c = 0; c < Layout::columns; ++c) {
-      for (int r = 0; r < n; ++r) finite = finite & finite_lanes(tangent(r, c));
+    DomainLanes<Model, Pack> left(false);
+    if constexpr (has_domain_v<Model>) {
+      for (int s = 0; s < substeps; ++s) {
+        StepTangent<typename TangentMethod<Method>::type>::template advance<Columns>(
+            chunk_model, us, h, y, tangent, options);
+        // DiscretizedModel's order after each substep: a non-finite state, then a state
+        // outside the domain, then a non-finite tangent ends the step.
+        keep_finite(finite, y);
+        const auto inside = finite & chunk_model.in_domain(y);
+        left = left | (finite & ~inside);
+        finite = inside;
+        keep_finite(finite, tangent);
+      }
+    } else {
+      for (int s = 0; s < substeps; ++s) {
+        StepTangent<typename TangentMethod<Method>::type>::template advance<Columns>(
+            chunk_model, us, h, y, tangent, options);
+      }
+      for (int c = 0; c < n; ++c) finite = finite & finite_lanes(y(c));
+      for (int c = 0; c < Layout::columns; ++c) {
+        for (int r = 0; r < n; ++r) finite = finite & finite_lanes(tangent(r, c));
+      }
     }
     for (int c = 0; c < n; ++c) {
       store_lanes(xsimd::select(finite, y(c), xs(c)), x.component(c) + first, count);
@@ -116,9 +143,16 @@ int step_with_tangent(const BatchModel<Model>& model, BatchStates<Model::state_d
         }
       }
     }
-    const auto lost = on & ~finite;
+    auto lost = on & ~finite;
+    if constexpr (has_domain_v<Model>) {
+      lost = lost & ~left;
+      if (xsimd::any(left)) {
+        failed +=
+            record_failures<Pack, LaneStatus::domain_left>(left, status.data() + first, count);
+      }
+    }
     if (xsimd::any(lost)) {
-      failed += record_failures<Pack>(lost, status.data() + first, count);
+      failed += record_failures<Pack, LaneStatus::non_finite>(lost, status.data() + first, count);
     }
   }
   return failed;
@@ -130,8 +164,11 @@ int step_with_tangent(const BatchModel<Model>& model, BatchStates<Model::state_d
 /// `SemiImplicitEuler`) for every system, with its Jacobians: x_i <- Phi_dt(x_i; u_i, p_i),
 /// A_i = dx+/dx, B_i = dx+/du at the step's start. Systems that are inactive (`active` entry
 /// zero) or whose status is not `ok` keep their x, A and B; a system whose x+ or Jacobians
-/// would not be finite keeps them too and gets `LaneStatus::non_finite`. Returns the number of
-/// systems that failed in this call.
+/// would not be finite keeps them too and gets `LaneStatus::non_finite`, and for a model with
+/// a domain (`in_domain`) one whose state after a substep lies outside it keeps them and gets
+/// `LaneStatus::domain_left`, as DiscretizedModel's step ends with `domain_left` (its order:
+/// a non-finite state, a state outside, a non-finite tangent). Returns the number of systems
+/// that failed in this call.
 ///
 /// Throws std::invalid_argument on the conditions of `BatchStepper::step` (dt, substeps >= 1,
 /// sizes of x, u, status and active) and unless A and B hold N matrices; a call that throws

@@ -653,7 +653,9 @@ def integrate(method: str, system: object, x0: numpy.ndarray, t_span: Tuple[floa
     """Integrate a model or a Python right-hand side from t_span[0] to t_span[1].
 
 method: the C++ name of the method ("DormandPrince54", "RungeKutta4", "Rodas4", ...;
-    nldyn.methods() lists them).
+    nldyn.methods() lists them). "StiffnessSwitching" starts with DormandPrince54 and
+    hands over to Bdf at the step where the stiffness test reports the problem stiff
+    (result.probably_stiff_at; a Python F then needs `jacobian` or has it differenced).
 system: an nldyn model (Pendulum, Duffing, CartPole, ...) or a callable F(t, x) -> array
     (then `jacobian` may give dF/dx(t, x) for the stiff methods).
 x0: the initial state; t_span: (t0, t1), forward or backward.

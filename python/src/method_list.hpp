@@ -16,10 +16,15 @@
 #include "nldyn/integrators/steppers/implicit_fixed_step.hpp"
 #include "nldyn/integrators/steppers/radau_iia.hpp"
 #include "nldyn/integrators/steppers/rosenbrock.hpp"
+#include "nldyn/integrators/steppers/stiffness_switching.hpp"
 #include "nldyn/integrators/steppers/structure_preserving.hpp"
 #include "nldyn/integrators/steppers/tr_bdf2.hpp"
 
 namespace nldyn::python {
+
+/// The composite by its C++ name with its default methods: Dormand-Prince 5(4) with the
+/// stiffness test, then the BDF from the step where the test reports the problem stiff.
+using StiffnessSwitching = nldyn::StiffnessSwitching<>;
 
 template <class Method>
 inline constexpr bool is_structure_preserving_v =
@@ -31,13 +36,14 @@ template <class Method>
 inline constexpr bool uses_time_derivative_v =
     std::is_same_v<Method, Rodas4> || std::is_same_v<Method, Rodas5P>;
 
-/// Methods that read dF/dx.
+/// Methods that read dF/dx (StiffnessSwitching from the switch on, in its BDF).
 template <class Method>
 inline constexpr bool uses_jacobian_v =
     uses_time_derivative_v<Method> || std::is_same_v<Method, TrBdf2> ||
     std::is_same_v<Method, RadauIIA5> || std::is_same_v<Method, Bdf> ||
-    std::is_same_v<Method, Ndf> || std::is_same_v<Method, BackwardEuler> ||
-    std::is_same_v<Method, ImplicitMidpoint> || std::is_same_v<Method, Trapezoidal>;
+    std::is_same_v<Method, Ndf> || std::is_same_v<Method, StiffnessSwitching> ||
+    std::is_same_v<Method, BackwardEuler> || std::is_same_v<Method, ImplicitMidpoint> ||
+    std::is_same_v<Method, Trapezoidal>;
 
 // One line per method: its name and its type (X-macro, so the name list and the dispatch
 // cannot disagree).
@@ -60,6 +66,7 @@ inline constexpr bool uses_jacobian_v =
   X(Bdf)                        \
   X(Ndf)                        \
   X(TrBdf2)                     \
+  X(StiffnessSwitching)         \
   X(BackwardEuler)              \
   X(ImplicitMidpoint)           \
   X(Trapezoidal)                \

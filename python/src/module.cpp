@@ -172,7 +172,9 @@ const char* const kIntegrateDoc =
     R"doc(Integrate a model or a Python right-hand side from t_span[0] to t_span[1].
 
 method: the C++ name of the method ("DormandPrince54", "RungeKutta4", "Rodas4", ...;
-    nldyn.methods() lists them).
+    nldyn.methods() lists them). "StiffnessSwitching" starts with DormandPrince54 and
+    hands over to Bdf at the step where the stiffness test reports the problem stiff
+    (result.probably_stiff_at; a Python F then needs `jacobian` or has it differenced).
 system: an nldyn model (Pendulum, Duffing, CartPole, ...) or a callable F(t, x) -> array
     (then `jacobian` may give dF/dx(t, x) for the stiff methods).
 x0: the initial state; t_span: (t0, t1), forward or backward.
@@ -357,7 +359,10 @@ void bind_results(py::module_& m) {
       .def_readonly("states", &RunResult::states, "Samples, one row per time in `times`.")
       .def_readonly("events", &RunResult::events)
       .def_readonly("statistics", &RunResult::statistics)
-      .def_readonly("probably_stiff_at", &RunResult::probably_stiff_at)
+      .def_readonly("probably_stiff_at", &RunResult::probably_stiff_at,
+                    "DormandPrince54 and StiffnessSwitching: the time at which the stiffness "
+                    "test first judged the problem stiff (StiffnessSwitching's switch to Bdf), "
+                    "or None.")
       .def("__repr__", [](const RunResult& r) {
         return "<IntegrationResult " + std::string(to_string(r.status)) +
                " at t = " + std::to_string(r.t) + ", " + std::to_string(r.times.size()) +

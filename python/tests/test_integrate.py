@@ -11,7 +11,8 @@ from scipy.special import ellipk
 import nldyn
 
 ADAPTIVE = ["BogackiShampine32", "DormandPrince54", "Tsitouras54", "DormandPrince853",
-            "Verner76", "Verner98", "Rodas4", "Rodas5P", "RadauIIA5", "Bdf", "Ndf", "TrBdf2"]
+            "Verner76", "Verner98", "Rodas4", "Rodas5P", "RadauIIA5", "Bdf", "Ndf",
+            "StiffnessSwitching", "TrBdf2"]
 FIXED = {"ExplicitEuler": 1, "Heun": 2, "ExplicitMidpoint": 2, "Ralston3": 3, "RungeKutta4": 4,
          "ThreeEighthsRule": 4, "BackwardEuler": 1, "ImplicitMidpoint": 2, "Trapezoidal": 2,
          "SemiImplicitEuler": 1, "SymplecticEuler": 1, "StormerVerlet": 2}
@@ -46,7 +47,8 @@ def cart_pole_rhs(model, force):
 
 @pytest.mark.parametrize("problem", sorted(PROBLEMS))
 @pytest.mark.parametrize("method", ["DormandPrince54", "Tsitouras54", "DormandPrince853",
-                                    "Verner98", "Rodas4", "Rodas5P", "RadauIIA5", "Bdf"])
+                                    "Verner98", "Rodas4", "Rodas5P", "RadauIIA5", "Bdf",
+                                    "StiffnessSwitching"])
 @pytest.mark.parametrize("tolerance", [1e-6, 1e-9])
 def test_adaptive_methods_agree_with_solve_ivp_to_the_tolerance_asked(problem, method, tolerance):
     model, keywords, rhs, x0, t1 = PROBLEMS[problem]

@@ -14,7 +14,8 @@ def coulomb_model(mu_s=0.15, mu_k=0.1):
                                      mass=1.0, gravity=9.81)
 
 
-@pytest.mark.parametrize("method", ["DormandPrince54", "DormandPrince853", "Rodas4", "TrBdf2"])
+@pytest.mark.parametrize("method", ["DormandPrince54", "DormandPrince853", "Rodas4", "TrBdf2",
+                                    "StiffnessSwitching"])
 def test_turning_points_follow_the_closed_form_and_the_mass_sticks(method):
     # m = k = 1, mu_k = 0.1, g = 9.81: y_{n+1} = -y_n + 2 d sign(y_n), d = mu_k m g / k, half
     # periods of pi; it sticks for good at the first |k y_n| <= mu_s m g (MODELS.md).

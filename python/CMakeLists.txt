@@ -54,7 +54,9 @@ pybind11_add_module(nldyn_python MODULE NO_EXTRAS
   src/discrete_4.cpp
   src/discrete_models.cpp
   src/sensitivities_2.cpp
-  src/sensitivities_4.cpp)
+  src/sensitivities_4.cpp
+  src/sensitivities_rosenbrock.cpp
+  src/sensitivities_rosenbrock_mass_spring.cpp)
 target_link_libraries(nldyn_python PRIVATE nldyn::nldyn)
 # The vectorised environments step on the batch layer, which needs xsimd.
 if(TARGET nldyn_batch)

@@ -2,7 +2,8 @@
 // The discretised models of the bound model types: the erased maps for the methods with an
 // analytic step tangent, and StormerVerlet and SymplecticEuler on the concrete model, whose
 // tangent is autodiff through the stepper (the model on an autodiff scalar); and their
-// forward sensitivities, on the erased model.
+// forward sensitivities, on the erased model (Rodas4 and Rodas5P: on the concrete model,
+// sensitivities_rosenbrock*.cpp).
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -69,6 +70,9 @@ SensitivityRun sensitivities_holder(const Holder& holder, const SensitivityReque
         "so its flow is not differentiable; use a SmoothMassSpring (e.g. with "
         "RegularizedFriction)");
   } else {
+    if (is_rosenbrock_method(request.run.method)) {
+      return rosenbrock_sensitivities_holder(holder, request);
+    }
     return with_model(holder, [&](const auto& model) {
       using Model = std::decay_t<decltype(model)>;
       auto erased = std::make_shared<const ModelInterfaceOf<Model>>(model);

@@ -228,8 +228,11 @@ RunResult integrate(const std::string& method, const py::object& system, const E
 const char* const kIntegrateSensitivitiesDoc =
     R"doc(Integrate a model under a constant input with its forward sensitivities.
 
-method: an explicit adaptive Runge-Kutta method ("DormandPrince54", "Tsitouras54",
-    "DormandPrince853", "Verner76", "Verner98", "BogackiShampine32").
+method: an explicit Runge-Kutta method, adaptive ("DormandPrince54", "Tsitouras54",
+    "DormandPrince853", "Verner76", "Verner98", "BogackiShampine32") or fixed-step with dt
+    ("RungeKutta4", "Heun", ...), "RadauIIA5", or a Rosenbrock method ("Rodas4",
+    "Rodas5P", whose step is differentiated on dual numbers, second derivatives of f
+    included).
 model: a smooth nldyn model; x0, t_span, dt, rtol, atol, t_eval, max_step, max_steps as for
     integrate; u: the constant input (float or array; default zero).
 parameters: also S_p = dx/dp for the model's parameter_vector().

@@ -3,10 +3,13 @@
 
 /// @file
 /// Forward sensitivities from Python: `nldyn::integrate_sensitivities` of a bound model under a
-/// constant input with an explicit adaptive Runge-Kutta method, run on `ErasedModel<N>` (one
-/// instantiation per method and state dimension: sensitivities_2.cpp, sensitivities_4.cpp).
+/// constant input. The explicit Runge-Kutta methods and RadauIIA5 run on `ErasedModel<N>` (one
+/// instantiation per method and state dimension: sensitivities_2.cpp, sensitivities_4.cpp);
+/// Rodas4 and Rodas5P, whose step is differentiated on dual numbers, on the concrete model
+/// cast to them (sensitivities_rosenbrock*.cpp).
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -32,12 +35,23 @@ struct SensitivityRequest {
   bool error_control = false;
 };
 
-/// Throws std::invalid_argument for a method that is not an explicit adaptive Runge-Kutta
-/// method, wrong sizes, and whatever `nldyn::integrate_sensitivities` refuses.
+/// Throws std::invalid_argument for a method without forward sensitivities, wrong sizes, and
+/// whatever `nldyn::integrate_sensitivities` refuses.
 SensitivityRun run_sensitivities_2(std::shared_ptr<const ModelInterface<2>> model,
                                    const SensitivityRequest& request);
 SensitivityRun run_sensitivities_4(std::shared_ptr<const ModelInterface<4>> model,
                                    const SensitivityRequest& request);
+
+/// The methods that differentiate their step on the concrete model's dual-number cast.
+inline bool is_rosenbrock_method(const std::string& name) {
+  return name == "Rodas4" || name == "Rodas5P";
+}
+
+/// Rodas4's or Rodas5P's sensitivities (request.run.method) of the model held by `holder`;
+/// instantiated for the smooth holders in sensitivities_rosenbrock*.cpp.
+template <class Holder>
+SensitivityRun rosenbrock_sensitivities_holder(const Holder& holder,
+                                               const SensitivityRequest& request);
 
 /// The sensitivities of the model held by `holder`; instantiated in discrete_models.cpp.
 template <class Holder>

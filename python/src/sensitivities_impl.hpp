@@ -2,8 +2,8 @@
 #pragma once
 
 /// @file
-/// The body of the sensitivity entry points; included by sensitivities_2.cpp and
-/// sensitivities_4.cpp only.
+/// The body of the sensitivity entry points; included by sensitivities_2.cpp,
+/// sensitivities_4.cpp and sensitivities_rosenbrock.cpp only.
 
 #include <memory>
 #include <stdexcept>
@@ -22,6 +22,21 @@ template <class Method>
 struct IsExplicitRungeKutta : std::false_type {};
 template <class Tableau>
 struct IsExplicitRungeKutta<ExplicitRungeKutta<Tableau>> : std::true_type {};
+
+template <class Method>
+inline constexpr bool is_rosenbrock_v =
+    std::is_same_v<Method, Rodas4> || std::is_same_v<Method, Rodas5P>;
+
+/// The methods with forward sensitivities, for the error message.
+inline std::string sensitivity_method_names() {
+  std::string names;
+#define NLDYN_PYTHON_SENSITIVITY_NAME(M)                                                    \
+  if (IsExplicitRungeKutta<M>::value || std::is_same_v<M, RadauIIA5> || is_rosenbrock_v<M>) \
+    names += (names.empty() ? "" : ", ") + std::string(#M);
+  NLDYN_PYTHON_METHODS(NLDYN_PYTHON_SENSITIVITY_NAME)
+#undef NLDYN_PYTHON_SENSITIVITY_NAME
+  return "the methods with forward sensitivities are " + names;
+}
 
 template <class Model, bool WithParameters>
 SensitivityRun to_sensitivity_run(const SensitivityResult<Model, WithParameters>& r,
@@ -46,41 +61,50 @@ SensitivityRun to_sensitivity_run(const SensitivityResult<Model, WithParameters>
   return out;
 }
 
-template <int N>
-SensitivityRun run_sensitivities(std::shared_ptr<const ModelInterface<N>> interface,
-                                 const SensitivityRequest& request) {
-  using Model = ErasedModel<N>;
+/// `method`'s sensitivities of `model` as `request` says; `parameter_dim` columns of S_p are
+/// the model's own (the erased model pads its parameter vector).
+template <class Method, class Model>
+SensitivityRun sensitivities_of(const Method& method, const Model& model,
+                                const SensitivityRequest& request, int parameter_dim) {
   using State = typename Model::State;
   using Input = typename Model::Input;
-  const Model model(std::move(interface));
   const State x0 = to_fixed<State>(request.run.x0, "x0");
   const Input u = request.u.size() == 0 ? Input::Zero().eval()
                                         : to_fixed<Input>(request.u, "the constant input u");
   SensitivityOptions sensitivity_options;
   sensitivity_options.error_control = request.error_control;
-  const int p = model.model_parameter_dim();
+  const auto& r = request.run;
+  if (request.parameters) {
+    return to_sensitivity_run(integrate_sensitivities(method, model, u, x0, r.t0, r.t1, r.options,
+                                                      sensitivity_options, parameter_jacobian),
+                              parameter_dim);
+  }
+  return to_sensitivity_run(
+      integrate_sensitivities(method, model, u, x0, r.t0, r.t1, r.options, sensitivity_options),
+      parameter_dim);
+}
+
+/// The explicit Runge-Kutta methods (adaptive and fixed-step) and RadauIIA5, whose step
+/// tangents read only the model's Jacobians, on the erased model; Rodas4 and Rodas5P
+/// differentiate their step on dual numbers and run on the concrete model
+/// (sensitivities_rosenbrock.cpp).
+template <int N>
+SensitivityRun run_sensitivities(std::shared_ptr<const ModelInterface<N>> interface,
+                                 const SensitivityRequest& request) {
+  const ErasedModel<N> model(std::move(interface));
   return visit_method(
       request.run.method,
       [&](auto method) -> SensitivityRun {
         using Method = decltype(method);
-        if constexpr ((IsExplicitRungeKutta<Method>::value && is_adaptive_v<Method>) ||
-                      std::is_same_v<Method, RadauIIA5>) {
-          const auto& r = request.run;
-          if (request.parameters) {
-            return to_sensitivity_run(
-                integrate_sensitivities(method, model, u, x0, r.t0, r.t1, r.options,
-                                        sensitivity_options, parameter_jacobian),
-                p);
-          }
-          return to_sensitivity_run(integrate_sensitivities(method, model, u, x0, r.t0, r.t1,
-                                                            r.options, sensitivity_options),
-                                    p);
+        if constexpr (IsExplicitRungeKutta<Method>::value || std::is_same_v<Method, RadauIIA5>) {
+          return sensitivities_of(method, model, request, model.model_parameter_dim());
+        } else if constexpr (is_rosenbrock_v<Method>) {
+          throw std::logic_error("nldyn (Python): " + request.run.method +
+                                 " differentiates the concrete model");
         } else {
-          throw std::invalid_argument(
-              "nldyn.integrate_sensitivities: method '" + request.run.method +
-              "' is not an explicit adaptive Runge-Kutta method (BogackiShampine32, "
-              "DormandPrince54, Tsitouras54, DormandPrince853, Verner76, Verner98) or "
-              "RadauIIA5");
+          throw std::invalid_argument("nldyn.integrate_sensitivities: method '" +
+                                      request.run.method + "' has no forward sensitivities; " +
+                                      sensitivity_method_names());
         }
       },
       "nldyn.integrate_sensitivities");

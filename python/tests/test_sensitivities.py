@@ -82,10 +82,10 @@ def test_nonlinear_sensitivities_match_central_differences_of_the_flow(name, mod
 
 def test_sensitivity_arguments_raise_value_error():
     pendulum = nldyn.Pendulum()
-    with pytest.raises(ValueError, match="'RungeKutta4' is not an explicit adaptive"):
-        nldyn.integrate_sensitivities("RungeKutta4", pendulum, [1.0, 0.0], (0.0, 1.0), dt=0.1)
-    with pytest.raises(ValueError, match="'Rodas4' is not an explicit adaptive"):
-        nldyn.integrate_sensitivities("Rodas4", pendulum, [1.0, 0.0], (0.0, 1.0))
+    with pytest.raises(ValueError, match="'BackwardEuler' has no forward sensitivities"):
+        nldyn.integrate_sensitivities("BackwardEuler", pendulum, [1.0, 0.0], (0.0, 1.0), dt=0.1)
+    with pytest.raises(ValueError, match="'Bdf' has no forward sensitivities"):
+        nldyn.integrate_sensitivities("Bdf", pendulum, [1.0, 0.0], (0.0, 1.0))
     with pytest.raises(ValueError, match="method 'RK45' is unknown"):
         nldyn.integrate_sensitivities("RK45", pendulum, [1.0, 0.0], (0.0, 1.0))
     with pytest.raises(ValueError, match="x0 has 3 components; it must have 2"):

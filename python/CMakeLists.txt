@@ -60,7 +60,8 @@ pybind11_add_module(nldyn_python MODULE NO_EXTRAS
 target_link_libraries(nldyn_python PRIVATE nldyn::nldyn)
 # The vectorised environments step on the batch layer, which needs xsimd.
 if(TARGET nldyn_batch)
-  target_sources(nldyn_python PRIVATE src/environments.cpp src/batch_systems.cpp)
+  target_sources(nldyn_python PRIVATE src/environments.cpp src/batch_systems.cpp
+                 src/batch_mass_spring.cpp)
   target_link_libraries(nldyn_python PRIVATE nldyn::batch)
   target_compile_definitions(nldyn_python PRIVATE NLDYN_PYTHON_ENVIRONMENTS=1)
 else()

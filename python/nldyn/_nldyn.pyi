@@ -4,8 +4,9 @@ from typing import Any, Callable, Iterable, List, Optional, Tuple, overload
 import numpy
 
 class BatchSystems():
-    """N systems of one model class (Pendulum, Duffing, CartPole, CartPoleReduced), each with
-its own parameters, stepped at once in SIMD lanes with their inputs held.
+    """N systems of one model class (Pendulum, Duffing, CartPole, CartPoleReduced, or
+SmoothMassSpring with the same spring and friction laws throughout), each with its own
+parameters, stepped at once in SIMD lanes with their inputs held.
 
 BatchSystems(model, num_systems=N, method=...) repeats one model; BatchSystems([m0, m1,
 ...], method=...) takes one model per system. method: an explicit fixed-step method or

@@ -83,8 +83,14 @@ def test_batch_arguments_raise_value_error():
         nldyn.BatchSystems(pendulum, num_systems=3, method="RK4")
     with pytest.raises(ValueError, match="the same class as the first"):
         nldyn.BatchSystems([pendulum, nldyn.Duffing()])
-    with pytest.raises(ValueError, match="must be Pendulum, Duffing, CartPole or CartPoleReduced"):
-        nldyn.BatchSystems([nldyn.SmoothMassSpring()])
+    with pytest.raises(ValueError, match="CartPoleReduced or SmoothMassSpring"):
+        nldyn.BatchSystems([nldyn.StickSlipMassSpring(nldyn.LinearSpring(),
+                                                      nldyn.CoulombFriction(0.1))])
+    with pytest.raises(ValueError, match="the spring and friction law types of the first"):
+        nldyn.BatchSystems([nldyn.SmoothMassSpring(), nldyn.SmoothMassSpring(
+            friction=nldyn.LinearViscousFriction(0.1))])
+    with pytest.raises(ValueError, match="the same class as the first"):
+        nldyn.BatchSystems([nldyn.SmoothMassSpring(), pendulum])
     with pytest.raises(ValueError, match="give num_systems"):
         nldyn.BatchSystems(pendulum)
     with pytest.raises(ValueError, match="num_systems = 0 is invalid"):
@@ -96,3 +102,64 @@ def test_batch_arguments_raise_value_error():
         batch.step(0.0)
     with pytest.raises(ValueError, match=r"steps = 0 is invalid"):
         batch.step(0.1, 0)
+
+
+# Every spring law x smooth friction law of SmoothMassSpring, system i's parameters moved by i.
+SPRINGS = {
+    "linear": lambda i: nldyn.LinearSpring(1.0 + 0.1 * i),
+    "hardening": lambda i: nldyn.HardeningSpring(1.0 + 0.1 * i, 0.5 + 0.05 * i),
+    "softening": lambda i: nldyn.SofteningSpring(1.0 + 0.1 * i, 0.3 + 0.02 * i),
+}
+FRICTIONS = {
+    "none": lambda i: nldyn.NoFriction(),
+    "viscous": lambda i: nldyn.LinearViscousFriction(0.1 + 0.02 * i),
+    "coulomb": lambda i: nldyn.RegularizedFriction(nldyn.CoulombFriction(0.2 + 0.01 * i), 0.05),
+    "coulomb-viscous": lambda i: nldyn.RegularizedFriction(
+        nldyn.CoulombViscousFriction(0.2, 0.1 + 0.01 * i), 0.05 + 0.002 * i),
+    "static-coulomb-viscous": lambda i: nldyn.RegularizedFriction(
+        nldyn.StaticCoulombViscousFriction(0.3 + 0.01 * i, 0.2, 0.1), 0.05),
+    "stribeck": lambda i: nldyn.RegularizedFriction(
+        nldyn.StribeckFriction(0.3, 0.2, 0.1 + 0.01 * i, 0.05), 0.05),
+    "stribeck-force": lambda i: nldyn.RegularizedFriction(
+        nldyn.StribeckForceFriction(0.3 + 0.01 * i, 0.2, 0.1, 0.05), 0.05),
+}
+# Lanes whose laws use no exp or tanh are the scalar arithmetic lane by lane.
+POLYNOMIAL = {"none", "viscous"}
+
+
+def ulps(a, b):
+    """|a - b| in units of eps * max(|b|, 1), as the C++ batch tests measure a lane."""
+    return np.abs(a - b) / (np.finfo(float).eps * np.maximum(np.abs(b), 1.0))
+
+
+@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("friction", sorted(FRICTIONS))
+@pytest.mark.parametrize("spring", sorted(SPRINGS))
+def test_every_smooth_mass_spring_lane_steps_as_the_scalar_integrate(spring, friction, method,
+                                                                     rng):
+    models = [nldyn.SmoothMassSpring(SPRINGS[spring](i), FRICTIONS[friction](i),
+                                     mass=1.0 + 0.05 * i, gravity=9.81) for i in range(13)]
+    batch = nldyn.BatchSystems(models, method=method)
+    assert batch.num_systems == 13 and batch.state_dim == 2
+    x0 = rng.uniform(-1.0, 1.0, (2, 13))
+    u = rng.uniform(-1.0, 1.0, (1, 13))
+    batch.states[:] = x0
+    batch.inputs[:] = u
+    dt, steps = 0.01, 4
+    assert batch.step(dt, steps) == 0
+    assert not batch.status.any()
+    for i, model in enumerate(models):
+        expected = nldyn.integrate(method, model, x0[:, i], (0.0, steps * dt), dt=dt,
+                                   u=u[0, i])
+        assert expected.ok and expected.statistics.accepted_steps == steps
+        mapped, status = nldyn.DiscretizedModel(method, model, dt * steps,
+                                                substeps=steps).step(x0[:, i], u[:, i])
+        assert status == nldyn.IntegrationStatus.success
+        if friction in POLYNOMIAL:
+            # The same IEEE operations in each lane: the discretised model's map bit for bit.
+            np.testing.assert_array_equal(batch.states[:, i], mapped)
+        # The packs' exp and tanh differ from glibc's by a few ulp, which the steps carry on
+        # (the C++ tests bound one step by 4 ulps, 50 steps by 192); and integrate's last step
+        # is t1 - t, which may differ from dt in its last bit.
+        assert np.max(ulps(batch.states[:, i], expected.x)) <= 32, (i, batch.states[:, i],
+                                                                     expected.x)

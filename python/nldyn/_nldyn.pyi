@@ -675,6 +675,23 @@ record_steps: record every accepted step in result.times / result.states.
 
 Returns an IntegrationResult; a numerical failure is a status (result.ok is False) with
 the last good point in result.t, result.x. Bad arguments raise ValueError."""
+def integrate_ensemble(method: str, models: object, x0: object, t_span: object, *, dt: object = None, rtol: object = None, atol: object = None, t_eval: object = None, u: object = None, max_step: object = None, max_steps: object = None, record_steps: bool = False, threads: int = 0) -> List[IntegrationResult]:
+    """Integrate many members of built-in models on C++ threads, without the GIL.
+
+method: as for integrate.
+models: one nldyn model for every member, or a list with one model per member (each with
+    its own parameters).
+x0: one initial state for every member, or a 2-d array with one row per member.
+t_span: one (t0, t1) for every member, or a list with one (t0, t1) per member.
+u: a constant input or an nldyn.CosineSignal for every member, or a 2-d array with one row
+    of constant inputs per member.
+dt, rtol, atol, t_eval, max_step, max_steps, record_steps: as for integrate, for every member.
+threads: the threads that run the members, the caller's included (0: the hardware's).
+
+Returns a list of IntegrationResult, member i's at index i: bit for bit what integrate
+returns for member i alone, whatever the thread count. A member that fails numerically has
+its status; the others go on. Python callables (F, signal, feedback, events) are not taken.
+Bad arguments raise ValueError; for a member's, the lowest-indexed such member is named."""
 def integrate_sensitivities(method: str, model: Model, x0: numpy.ndarray, t_span: Tuple[float, float], *, dt: object = None, rtol: object = None, atol: object = None, t_eval: object = None, u: object = None, max_step: object = None, max_steps: object = None, parameters: bool = False, error_control: bool = False) -> SensitivityResult:
     """Integrate a model under a constant input with its forward sensitivities.
 

@@ -1,9 +1,13 @@
 // SPDX-License-Identifier: MIT
-// The nldyn Python module: enums, results, events, signals, and the integrate and
-// integrate_switched functions over the models of models.cpp or a Python right-hand side.
+// The nldyn Python module: enums, results, events, signals, and the integrate,
+// integrate_ensemble and integrate_switched functions over the models of models.cpp or a
+// Python right-hand side.
+#include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <pybind11/eigen.h>
@@ -14,6 +18,7 @@
 #include "bindings.hpp"
 #include "bound_model.hpp"
 #include "conversions.hpp"
+#include "nldyn/ensemble/thread_pool.hpp"
 #include "switched_result.hpp"
 
 namespace nldyn::python {
@@ -223,6 +228,146 @@ RunResult integrate(const std::string& method, const py::object& system, const E
   }
   const PythonSystem python_system(system, null_if_none(jacobian), x0.size());
   return run_integration_dynamic(python_system, a.request);
+}
+
+const char* const kIntegrateEnsembleDoc =
+    R"doc(Integrate many members of built-in models on C++ threads, without the GIL.
+
+method: as for integrate.
+models: one nldyn model for every member, or a list with one model per member (each with
+    its own parameters).
+x0: one initial state for every member, or a 2-d array with one row per member.
+t_span: one (t0, t1) for every member, or a list with one (t0, t1) per member.
+u: a constant input or an nldyn.CosineSignal for every member, or a 2-d array with one row
+    of constant inputs per member.
+dt, rtol, atol, t_eval, max_step, max_steps, record_steps: as for integrate, for every member.
+threads: the threads that run the members, the caller's included (0: the hardware's).
+
+Returns a list of IntegrationResult, member i's at index i: bit for bit what integrate
+returns for member i alone, whatever the thread count. A member that fails numerically has
+its status; the others go on. Python callables (F, signal, feedback, events) are not taken.
+Bad arguments raise ValueError; for a member's, the lowest-indexed such member is named.)doc";
+
+// The per-member values of an ensemble argument: `value` repeated, or its rows.
+struct PerMember {
+  std::vector<py::object> items;  // one per member, or one shared
+  bool per_member = false;
+};
+
+PerMember models_of(const py::object& models) {
+  PerMember out;
+  if (py::isinstance<AnyModel>(models)) {
+    out.items.push_back(models);
+    return out;
+  }
+  if (!py::isinstance<py::list>(models) && !py::isinstance<py::tuple>(models)) {
+    throw std::invalid_argument(
+        "nldyn.integrate_ensemble: models must be an nldyn model or a list of them");
+  }
+  out.per_member = true;
+  for (const auto item : models) {
+    if (!py::isinstance<AnyModel>(item)) {
+      throw std::invalid_argument(
+          "nldyn.integrate_ensemble: every entry of models must be an nldyn model (a Python "
+          "F(t, x) would need the GIL)");
+    }
+    out.items.push_back(py::reinterpret_borrow<py::object>(item));
+  }
+  return out;
+}
+
+// Rows of a 2-d array per member, or the value itself shared.
+PerMember rows_of(const py::object& value) {
+  PerMember out;
+  const auto array = py::array_t<double, py::array::forcecast>::ensure(value);
+  if (array && array.ndim() == 2) {
+    out.per_member = true;
+    for (py::ssize_t i = 0; i < array.shape(0); ++i) {
+      out.items.push_back(py::object(array[py::int_(i)]));
+    }
+    return out;
+  }
+  out.items.push_back(value);
+  return out;
+}
+
+PerMember spans_of(const py::object& t_span) {
+  PerMember out;
+  const auto array = py::array_t<double, py::array::forcecast>::ensure(t_span);
+  if (array && array.ndim() == 1 && array.shape(0) == 2) {
+    out.items.push_back(t_span);
+  } else if (array && array.ndim() == 2 && array.shape(1) == 2) {
+    out.per_member = true;
+    for (py::ssize_t i = 0; i < array.shape(0); ++i) {
+      out.items.push_back(py::object(array[py::int_(i)]));
+    }
+  } else {
+    throw std::invalid_argument(
+        "nldyn.integrate_ensemble: t_span must be (t0, t1) or a list of (t0, t1), one per "
+        "member");
+  }
+  return out;
+}
+
+std::vector<RunResult> integrate_ensemble(const std::string& method, const py::object& models,
+                                          const py::object& x0, const py::object& t_span,
+                                          const py::object& dt, const py::object& rtol,
+                                          const py::object& atol, const py::object& t_eval,
+                                          const py::object& u, const py::object& max_step,
+                                          const py::object& max_steps, bool record_steps,
+                                          int threads) {
+  const PerMember model_items = models_of(models);
+  const PerMember x0_items = rows_of(x0);
+  const PerMember span_items = spans_of(t_span);
+  const PerMember u_items =
+      u.is_none() || py::isinstance<CosineSignal<double>>(u) ? PerMember{{u}, false} : rows_of(u);
+  std::size_t members = 0;
+  bool any_per_member = false;
+  for (const auto* arg : {&model_items, &x0_items, &span_items, &u_items}) {
+    if (!arg->per_member) continue;
+    if (any_per_member && arg->items.size() != members) {
+      throw std::invalid_argument(
+          "nldyn.integrate_ensemble: the per-member arguments disagree on the number of "
+          "members (" +
+          std::to_string(members) + " and " + std::to_string(arg->items.size()) + ")");
+    }
+    members = arg->items.size();
+    any_per_member = true;
+  }
+  if (!any_per_member) {
+    throw std::invalid_argument(
+        "nldyn.integrate_ensemble: give the members as a list of models, a 2-d x0, a list of "
+        "t_span or a 2-d u");
+  }
+  auto item = [](const PerMember& arg, std::size_t i) -> const py::object& {
+    return arg.per_member ? arg.items[i] : arg.items.front();
+  };
+  std::vector<const AnyModel*> member_models(members);
+  std::vector<Arguments> member_arguments;
+  member_arguments.reserve(members);
+  for (std::size_t i = 0; i < members; ++i) {
+    member_models[i] = &item(model_items, i).cast<const AnyModel&>();
+    member_arguments.push_back(arguments(method, item(x0_items, i).cast<Eigen::VectorXd>(),
+                                         item(span_items, i).cast<std::pair<double, double>>(), dt,
+                                         rtol, atol, t_eval, item(u_items, i), py::none(),
+                                         py::none(), py::none(), py::tuple(), max_step, max_steps,
+                                         record_steps));
+  }
+  std::vector<RunResult> results(members);
+  py::gil_scoped_release release;
+  ThreadPool pool(threads);
+  // One member per chunk: the pool rethrows the lowest-numbered chunk's exception.
+  pool.parallel_for(static_cast<std::int64_t>(members), [&](std::int64_t chunk, int /*worker*/) {
+    const auto i = static_cast<std::size_t>(chunk);
+    try {
+      results[i] =
+          member_models[i]->integrate(member_arguments[i].request, member_arguments[i].input);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("nldyn.integrate_ensemble: member " + std::to_string(i) + ": " +
+                                  e.what());
+    }
+  });
+  return results;
 }
 
 const char* const kIntegrateSensitivitiesDoc =
@@ -458,6 +603,12 @@ PYBIND11_MODULE(_nldyn, m) {
         py::arg("feedback_gain") = py::none(), py::arg("jacobian") = py::none(),
         py::arg("events") = py::tuple(), py::arg("max_step") = py::none(),
         py::arg("max_steps") = py::none(), py::arg("record_steps") = false, kIntegrateDoc);
+  m.def("integrate_ensemble", &integrate_ensemble, py::arg("method"), py::arg("models"),
+        py::arg("x0"), py::arg("t_span"), py::kw_only(), py::arg("dt") = py::none(),
+        py::arg("rtol") = py::none(), py::arg("atol") = py::none(), py::arg("t_eval") = py::none(),
+        py::arg("u") = py::none(), py::arg("max_step") = py::none(),
+        py::arg("max_steps") = py::none(), py::arg("record_steps") = false, py::arg("threads") = 0,
+        kIntegrateEnsembleDoc);
   bind_sensitivity_result(m);
   m.def("integrate_sensitivities", &integrate_sensitivities, py::arg("method"), py::arg("model"),
         py::arg("x0"), py::arg("t_span"), py::kw_only(), py::arg("dt") = py::none(),

@@ -27,12 +27,17 @@ template <class Method>
 inline constexpr bool is_rosenbrock_v =
     std::is_same_v<Method, Rodas4> || std::is_same_v<Method, Rodas5P>;
 
-/// The methods with forward sensitivities, for the error message.
+/// The methods nldyn::integrate_sensitivities takes (forward_sensitivities.hpp).
+template <class Method>
+inline constexpr bool has_forward_sensitivities_v =
+    IsExplicitRungeKutta<Method>::value || std::is_same_v<Method, RadauIIA5> ||
+    is_rosenbrock_v<Method>;
+
+/// Their names, for the error message.
 inline std::string sensitivity_method_names() {
   std::string names;
-#define NLDYN_PYTHON_SENSITIVITY_NAME(M)                                                    \
-  if (IsExplicitRungeKutta<M>::value || std::is_same_v<M, RadauIIA5> || is_rosenbrock_v<M>) \
-    names += (names.empty() ? "" : ", ") + std::string(#M);
+#define NLDYN_PYTHON_SENSITIVITY_NAME(M) \
+  if (has_forward_sensitivities_v<M>) names += (names.empty() ? "" : ", ") + std::string(#M);
   NLDYN_PYTHON_METHODS(NLDYN_PYTHON_SENSITIVITY_NAME)
 #undef NLDYN_PYTHON_SENSITIVITY_NAME
   return "the methods with forward sensitivities are " + names;
@@ -96,11 +101,11 @@ SensitivityRun run_sensitivities(std::shared_ptr<const ModelInterface<N>> interf
       request.run.method,
       [&](auto method) -> SensitivityRun {
         using Method = decltype(method);
-        if constexpr (IsExplicitRungeKutta<Method>::value || std::is_same_v<Method, RadauIIA5>) {
-          return sensitivities_of(method, model, request, model.model_parameter_dim());
-        } else if constexpr (is_rosenbrock_v<Method>) {
+        if constexpr (is_rosenbrock_v<Method>) {
           throw std::logic_error("nldyn (Python): " + request.run.method +
                                  " differentiates the concrete model");
+        } else if constexpr (has_forward_sensitivities_v<Method>) {
+          return sensitivities_of(method, model, request, model.model_parameter_dim());
         } else {
           throw std::invalid_argument("nldyn.integrate_sensitivities: method '" +
                                       request.run.method + "' has no forward sensitivities; " +

@@ -4,8 +4,9 @@ from typing import Any, Callable, Iterable, List, Optional, Tuple, overload
 import numpy
 
 class BatchSystems():
-    """N systems of one model class (Pendulum, Duffing, CartPole, CartPoleReduced), each with
-its own parameters, stepped at once in SIMD lanes with their inputs held.
+    """N systems of one model class (Pendulum, Duffing, CartPole, CartPoleReduced, or
+SmoothMassSpring with the same spring and friction laws throughout), each with its own
+parameters, stepped at once in SIMD lanes with their inputs held.
 
 BatchSystems(model, num_systems=N, method=...) repeats one model; BatchSystems([m0, m1,
 ...], method=...) takes one model per system. method: an explicit fixed-step method or
@@ -653,7 +654,9 @@ def integrate(method: str, system: object, x0: numpy.ndarray, t_span: Tuple[floa
     """Integrate a model or a Python right-hand side from t_span[0] to t_span[1].
 
 method: the C++ name of the method ("DormandPrince54", "RungeKutta4", "Rodas4", ...;
-    nldyn.methods() lists them).
+    nldyn.methods() lists them). "StiffnessSwitching" starts with DormandPrince54 and
+    hands over to Bdf at the step where the stiffness test reports the problem stiff
+    (result.probably_stiff_at; a Python F then needs `jacobian` or has it differenced).
 system: an nldyn model (Pendulum, Duffing, CartPole, ...) or a callable F(t, x) -> array
     (then `jacobian` may give dF/dx(t, x) for the stiff methods).
 x0: the initial state; t_span: (t0, t1), forward or backward.
@@ -672,11 +675,31 @@ record_steps: record every accepted step in result.times / result.states.
 
 Returns an IntegrationResult; a numerical failure is a status (result.ok is False) with
 the last good point in result.t, result.x. Bad arguments raise ValueError."""
+def integrate_ensemble(method: str, models: object, x0: object, t_span: object, *, dt: object = None, rtol: object = None, atol: object = None, t_eval: object = None, u: object = None, max_step: object = None, max_steps: object = None, record_steps: bool = False, threads: int = 0) -> List[IntegrationResult]:
+    """Integrate many members of built-in models on C++ threads, without the GIL.
+
+method: as for integrate.
+models: one nldyn model for every member, or a list with one model per member (each with
+    its own parameters).
+x0: one initial state for every member, or a 2-d array with one row per member.
+t_span: one (t0, t1) for every member, or a list with one (t0, t1) per member.
+u: a constant input or an nldyn.CosineSignal for every member, or a 2-d array with one row
+    of constant inputs per member.
+dt, rtol, atol, t_eval, max_step, max_steps, record_steps: as for integrate, for every member.
+threads: the threads that run the members, the caller's included (0: the hardware's).
+
+Returns a list of IntegrationResult, member i's at index i: bit for bit what integrate
+returns for member i alone, whatever the thread count. A member that fails numerically has
+its status; the others go on. Python callables (F, signal, feedback, events) are not taken.
+Bad arguments raise ValueError; for a member's, the lowest-indexed such member is named."""
 def integrate_sensitivities(method: str, model: Model, x0: numpy.ndarray, t_span: Tuple[float, float], *, dt: object = None, rtol: object = None, atol: object = None, t_eval: object = None, u: object = None, max_step: object = None, max_steps: object = None, parameters: bool = False, error_control: bool = False) -> SensitivityResult:
     """Integrate a model under a constant input with its forward sensitivities.
 
-method: an explicit adaptive Runge-Kutta method ("DormandPrince54", "Tsitouras54",
-    "DormandPrince853", "Verner76", "Verner98", "BogackiShampine32").
+method: an explicit Runge-Kutta method, adaptive ("DormandPrince54", "Tsitouras54",
+    "DormandPrince853", "Verner76", "Verner98", "BogackiShampine32") or fixed-step with dt
+    ("RungeKutta4", "Heun", ...), "RadauIIA5", or a Rosenbrock method ("Rodas4",
+    "Rodas5P", whose step is differentiated on dual numbers, second derivatives of f
+    included).
 model: a smooth nldyn model; x0, t_span, dt, rtol, atol, t_eval, max_step, max_steps as for
     integrate; u: the constant input (float or array; default zero).
 parameters: also S_p = dx/dp for the model's parameter_vector().

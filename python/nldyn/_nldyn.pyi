@@ -16,8 +16,9 @@ are writable numpy views of the C++ storage: write them in place, step, read the
     def step(self: BatchSystems, dt: float, steps: int = 1) -> int:
         """Advances every system whose status is 0 (ok) by `steps` steps of dt; a step that
 would give a non-finite state leaves the system at its last finite state with status
-1. Returns the number of systems that failed in this call. Raises ValueError unless
-dt is finite and > 0 and steps >= 1."""
+1, and one that would leave the model's domain (a softening spring's |a x1| < 1) at
+its last state inside with status 2. Returns the number of systems that failed in
+this call. Raises ValueError unless dt is finite and > 0 and steps >= 1."""
     @property
     def states(self) -> numpy.ndarray: ...
     @property

@@ -96,8 +96,9 @@ void bind_batch_systems(py::module_& m) {
           py::arg("dt"), py::arg("steps") = 1,
           "Advances every system whose status is 0 (ok) by `steps` steps of dt; a step that\n"
           "would give a non-finite state leaves the system at its last finite state with status\n"
-          "1. Returns the number of systems that failed in this call. Raises ValueError unless\n"
-          "dt is finite and > 0 and steps >= 1.")
+          "1, and one that would leave the model's domain (a softening spring's |a x1| < 1) at\n"
+          "its last state inside with status 2. Returns the number of systems that failed in\n"
+          "this call. Raises ValueError unless dt is finite and > 0 and steps >= 1.")
       .def_property_readonly(
           "states", [](py::object self) { return self.cast<AnyBatch&>().states(self); },
           "The states, (state_dim, N): a writable view (component c of system i at [c, i]).")

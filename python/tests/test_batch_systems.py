@@ -163,3 +163,27 @@ def test_every_smooth_mass_spring_lane_steps_as_the_scalar_integrate(spring, fri
         # is t1 - t, which may differ from dt in its last bit.
         assert np.max(ulps(batch.states[:, i], expected.x)) <= 32, (i, batch.states[:, i],
                                                                      expected.x)
+
+
+def test_a_softening_spring_lane_that_leaves_the_domain_stops_where_integrate_does():
+    # |a x1| < 1: a = 0.5 allows |x1| < 2. Lanes 0 and 2 start at rest inside; lane 1 is
+    # pushed out by its speed, and must stop with status 2 at its last state inside, on the
+    # step where integrate with the same fixed-step method reports domain_left.
+    model = nldyn.SmoothMassSpring(nldyn.SofteningSpring(1.0, 0.5), nldyn.LinearViscousFriction(0.1))
+    batch = nldyn.BatchSystems(model, num_systems=3, method="RungeKutta4")
+    x0 = np.array([[0.5, 1.0, -0.5], [0.0, 3.0, 0.0]])
+    batch.states[:] = x0
+    dt = 0.01
+    failed_at = None
+    for k in range(1, 200):
+        if batch.step(dt) and failed_at is None:
+            failed_at = k
+    np.testing.assert_array_equal(batch.status, [0, 2, 0])
+    held = batch.states[:, 1].copy()
+    assert abs(0.5 * held[0]) < 1.0
+    expected = nldyn.integrate("RungeKutta4", model, x0[:, 1], (0.0, 199 * dt), dt=dt)
+    assert expected.status == nldyn.IntegrationStatus.domain_left
+    assert expected.statistics.accepted_steps == failed_at - 1
+    np.testing.assert_allclose(held, expected.x, rtol=0, atol=1e-13)
+    assert batch.step(dt) == 0  # not stepped again
+    np.testing.assert_array_equal(batch.states[:, 1], held)

@@ -45,6 +45,25 @@ Model model(int i) {
 Input input(int i) { return Input(i % 4 == 3 ? 0.0 : 1.2); }
 State start(int i) { return State(0.1 * static_cast<double>(i % 5), 0.0); }
 
+std::vector<Model> all_models() {
+  std::vector<Model> models;
+  for (int i = 0; i < kSystems; ++i) models.push_back(model(i));
+  return models;
+}
+
+// The kSystems systems at their start states, under their inputs.
+struct Systems {
+  BatchModel<Model> batch{all_models()};
+  BatchStates<2> x{kSystems};
+  BatchStates<1> u{kSystems};
+  Systems() {
+    for (int i = 0; i < kSystems; ++i) {
+      x.set(i, start(i));
+      u.set(i, input(i));
+    }
+  }
+};
+
 bool same_bits(const State& a, const State& b) {
   return std::memcmp(a.data(), b.data(), sizeof(double) * 2) == 0;
 }
@@ -67,15 +86,10 @@ int scalar_exit(int i, int steps, State& last) {
 template <class Method>
 void check_step() {
   using Scalar = typename nldyn::batch::detail::TangentMethod<Method>::type;
-  std::vector<Model> models;
-  for (int i = 0; i < kSystems; ++i) models.push_back(model(i));
-  const BatchModel<Model> batch(models);
-  BatchStates<2> x(kSystems);
-  BatchStates<1> u(kSystems);
-  for (int i = 0; i < kSystems; ++i) {
-    x.set(i, start(i));
-    u.set(i, input(i));
-  }
+  Systems systems;
+  const BatchModel<Model>& batch = systems.batch;
+  BatchStates<2>& x = systems.x;
+  const BatchStates<1>& u = systems.u;
   constexpr int steps = 80;
   std::vector<LaneStatus> status;
   // Ten calls of eight steps: a lane that left is not stepped again.
@@ -157,15 +171,10 @@ TEST_CASE("the same on a thread pool, bit for bit", "[batch][domain][threads]") 
 template <class Method>
 void check_jacobians(int substeps) {
   using Scalar = typename nldyn::batch::detail::TangentMethod<Method>::type;
-  std::vector<Model> models;
-  for (int i = 0; i < kSystems; ++i) models.push_back(model(i));
-  const BatchModel<Model> batch(models);
-  BatchStates<2> x(kSystems);
-  BatchStates<1> u(kSystems);
-  for (int i = 0; i < kSystems; ++i) {
-    x.set(i, start(i));
-    u.set(i, input(i));
-  }
+  Systems systems;
+  const BatchModel<Model>& batch = systems.batch;
+  BatchStates<2>& x = systems.x;
+  const BatchStates<1>& u = systems.u;
   BatchMatrices<2, 2> a(kSystems, -7.0);
   BatchMatrices<2, 1> b(kSystems, -9.0);
   BatchMatrices<2, Model::parameter_dim> p(kSystems, -5.0);

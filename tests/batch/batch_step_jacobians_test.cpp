@@ -68,6 +68,8 @@ Worst compare(int n, int substeps, double dt, std::uint64_t seed, bool parameter
                                                        substeps);
     const auto reference = plant.step_and_jacobians(x0.get(i), u.get(i), nldyn::parameter_jacobian);
     REQUIRE(reference.ok());
+    const auto scale = nldyn::test::parameter_term_scale(models[static_cast<std::size_t>(i)],
+                                                         x0.get(i), reference.x, u.get(i), dt);
     for (int r = 0; r < nx; ++r) {
       worst.x = std::max(worst.x, ulps(x(i, r), reference.x(r)));
       for (int c = 0; c < nx; ++c) {
@@ -77,7 +79,8 @@ Worst compare(int n, int substeps, double dt, std::uint64_t seed, bool parameter
         worst.jacobians = std::max(worst.jacobians, ulps(b.entry(r, c)[i], reference.B(r, c)));
       }
       for (int c = 0; parameters && c < Model::parameter_dim; ++c) {
-        worst.jacobians = std::max(worst.jacobians, ulps(p.entry(r, c)[i], reference.P(r, c)));
+        worst.jacobians =
+            std::max(worst.jacobians, ulps(p.entry(r, c)[i], reference.P(r, c), scale(c)));
       }
     }
   }

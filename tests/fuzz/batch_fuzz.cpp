@@ -127,6 +127,19 @@ double worst_ulps(const Matrix& a, const Matrix& b) {
   return worst;
 }
 
+// worst_ulps of P, each column in ulps of its terms' scale (parameter_term_scale).
+template <class Matrix, class Scale>
+double worst_parameter_ulps(const Matrix& a, const Matrix& b, const Scale& scale) {
+  double worst = 0;
+  for (Eigen::Index c = 0; c < a.cols(); ++c) {
+    for (Eigen::Index r = 0; r < a.rows(); ++r) {
+      const double d = nldyn::test::ulps(a(r, c), b(r, c), scale(c));
+      worst = d > worst || std::isnan(d) ? d : worst;
+    }
+  }
+  return worst;
+}
+
 template <class Vector>
 bool all_within(const Vector& v, double bound) {
   for (Eigen::Index i = 0; i < v.size(); ++i) {
@@ -341,7 +354,12 @@ void compare_jacobians(const Batch<Model>& s, int i, const typename Model::State
     if (!batch_ok) return;  // x, A, B and P kept: checked by run_call
     double distance = std::max(
         {worst_ulps(x, reference.x), worst_ulps(a, reference.A), worst_ulps(b, reference.B)});
-    if (with_p) distance = std::max(distance, worst_ulps(p, reference.P));
+    if (with_p) {
+      const auto& model = s.models[static_cast<std::size_t>(i)];
+      const auto scale =
+          nldyn::test::parameter_term_scale(model, x0, reference.x, s.u.get(i), call.dt);
+      distance = std::max(distance, worst_parameter_ulps(p, reference.P, scale));
+    }
     NLDYN_FUZZ_CHECK(
         distance <= nldyn::test::kStepJacobianUlpBound,
         lane + "x+, A, B or P are " + std::to_string(distance) + " ulps from DiscretizedModel's");

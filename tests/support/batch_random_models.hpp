@@ -52,7 +52,31 @@ inline constexpr double kOneStepUlpBound = 4;
 // of batch/batch_step_jacobians_test.cpp (g++, libmvec): 2 ulps for x+ and 4 for the
 // Jacobians at -O0, 2.3 and 7.6 at -O2 -march=native (AVX-512), where FMA contraction differs
 // between the scalar and the pack code.
+// P(:, c) is compared in ulps of the scale of the terms it sums (parameter_term_scale), not of
+// P: where the pendulum's inertia about the pivot I is small, df/dJ = -f2 / I is large and
+// P(:, c) a small difference of large terms (a cart-pole of I = 0.0068 gave 16.5 ulps of P for
+// 0.8 ulps of that scale).
 inline constexpr double kStepJacobianUlpBound = 16;
+
+/// |a - b| in units of the spacing of doubles at max(|b|, 1, scale): ulps() of a result whose
+/// rounding is that of terms of magnitude `scale`.
+inline double ulps(double a, double b, double scale) {
+  return std::abs(a - b) /
+         (std::numeric_limits<double>::epsilon() * std::max({std::abs(b), 1.0, scale}));
+}
+
+/// The magnitude of the terms the step's parameter sensitivity P = dx+/dp sums, column by
+/// column: the step's time times max |df/dp_c| at its start x0 and its end x1 (each stage adds
+/// h b_i df/dp_c to P(:, c)).
+template <class Model>
+Eigen::Matrix<double, 1, Model::parameter_dim> parameter_term_scale(const Model& model,
+                                                                    const typename Model::State& x0,
+                                                                    const typename Model::State& x1,
+                                                                    const typename Model::Input& u,
+                                                                    double time) {
+  return time * model.jacobian_p(x0, u).cwiseAbs().colwise().maxCoeff().cwiseMax(
+                    model.jacobian_p(x1, u).cwiseAbs().colwise().maxCoeff());
+}
 
 // The scalar reference: `steps` steps of Method on one system, through the scalar engine.
 template <class Method, class Model>

@@ -245,6 +245,53 @@ TEST_CASE("CartPoleEnv seeding: one generator per sub-environment, reproducible"
 }
 
 namespace {
+// SplitMix64 and xoshiro256** written out from their authors' reference code (prng.di.unimi.it),
+// the generator SeededUniform documents.
+std::uint64_t reference_split_mix(std::uint64_t& x) {
+  std::uint64_t z = (x += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+std::uint64_t reference_rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+std::uint64_t reference_xoshiro(std::array<std::uint64_t, 4>& s) {
+  const std::uint64_t result = reference_rotl(s[1] * 5, 7) * 9;
+  const std::uint64_t t = s[1] << 17;
+  s[2] ^= s[0];
+  s[3] ^= s[1];
+  s[1] ^= s[2];
+  s[0] ^= s[3];
+  s[2] ^= t;
+  s[3] = reference_rotl(s[3], 45);
+  return result;
+}
+}  // namespace
+
+TEST_CASE("SeededUniform: SplitMix64 and xoshiro256** as published") {
+  // The reference code's known outputs: SplitMix64 from 0, xoshiro256** from (1, 2, 3, 4).
+  std::uint64_t zero = 0;
+  CHECK(reference_split_mix(zero) == 0xe220a8397b1dcdafull);
+  std::array<std::uint64_t, 4> s{1, 2, 3, 4};
+  for (const std::uint64_t expected : {11520ull, 0ull, 1509978240ull, 1215971899390074240ull,
+                                       1216172134540287360ull, 607988272756665600ull}) {
+    CHECK(reference_xoshiro(s) == expected);
+  }
+  // SeededUniform(seed, index): the state filled by SplitMix64 from SplitMix64(seed) ^ index.
+  for (const std::uint64_t seed : {0ull, 1ull, 123ull, 0xffffffffffffffffull}) {
+    for (const std::uint64_t index : {0ull, 1ull, 9999ull}) {
+      std::uint64_t mix = seed;
+      std::uint64_t stream = reference_split_mix(mix) ^ index;
+      std::array<std::uint64_t, 4> state{};
+      for (auto& word : state) word = reference_split_mix(stream);
+      nldyn::rl::SeededUniform rng(seed, index);
+      for (int k = 0; k < 100; ++k) REQUIRE(rng.next() == reference_xoshiro(state));
+      const double u = static_cast<double>(reference_xoshiro(state) >> 11) * 0x1.0p-53;
+      CHECK(rng.uniform(-2.0, 3.0) == -2.0 + 5.0 * u);
+    }
+  }
+}
+
+namespace {
 // gymnasium/envs/classic_control/pendulum.py, PendulumEnv.step (v1).
 struct GymPendulumStep {
   double th, thdot, reward;

@@ -640,6 +640,10 @@ class SwitchedIntegrationResult():
     @property
     def statistics(self) -> IntegrationStatistics: ...
     @property
+    def failure_time(self) -> float: ...
+    @property
+    def events(self) -> List[EventRecord]: ...
+    @property
     def mode(self) -> FrictionMode: ...
     @property
     def modes(self) -> List[FrictionMode]: ...
@@ -711,8 +715,10 @@ Returns a SensitivityResult: the run (status, t, x, times, states, statistics) w
 S_x = dx(t)/dx0, S_u = dx(t)/du (and S_p) at t and, stacked one per sample,
 sample_S_x, sample_S_u (sample_S_p) at the t_eval times. They are the derivatives of the
 discrete solution on the accepted steps (internal differentiation through the stages)."""
-def integrate_switched(method: str, model: StickSlipMassSpring, x0: numpy.ndarray, t_span: Tuple[float, float], *, dt: object = None, rtol: object = None, atol: object = None, t_eval: object = None, u: object = None, signal: object = None, max_step: object = None, max_steps: object = None, record_steps: bool = False) -> SwitchedIntegrationResult:
+def integrate_switched(method: str, model: StickSlipMassSpring, x0: numpy.ndarray, t_span: Tuple[float, float], *, dt: object = None, rtol: object = None, atol: object = None, t_eval: object = None, u: object = None, signal: object = None, events: Iterable = (), max_step: object = None, max_steps: object = None, record_steps: bool = False) -> SwitchedIntegrationResult:
     """Integrate a StickSlipMassSpring exactly as a hybrid system (stick, slip, break away):
-one smooth run per mode, switches located as events. Arguments as for integrate."""
+one smooth run per mode, switches located as events. Arguments as for integrate;
+events record or stop the run (stop_after counts across the modes' pieces), and an
+event with a reset raises ValueError."""
 def methods() -> List[str]:
     """The C++ names of every integration method."""

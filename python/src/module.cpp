@@ -532,6 +532,9 @@ void bind_results(py::module_& m) {
       .def_property_readonly("states", [](const SwitchedRunResult& r) { return r.result.states; })
       .def_property_readonly("statistics",
                              [](const SwitchedRunResult& r) { return r.result.statistics; })
+      .def_property_readonly("failure_time",
+                             [](const SwitchedRunResult& r) { return r.result.failure_time; })
+      .def_property_readonly("events", [](const SwitchedRunResult& r) { return r.result.events; })
       .def_readonly("mode", &SwitchedRunResult::mode, "The mode at the end.")
       .def_readonly("modes", &SwitchedRunResult::modes, "The mode of each sample.")
       .def_readonly("switches", &SwitchedRunResult::switches);
@@ -621,20 +624,22 @@ PYBIND11_MODULE(_nldyn, m) {
       [](const std::string& method, const BoundModel<StickSlipMassSpringHolder>& model,
          const Eigen::VectorXd& x0, const std::pair<double, double>& t_span, const py::object& dt,
          const py::object& rtol, const py::object& atol, const py::object& t_eval,
-         const py::object& u, const py::object& signal, const py::object& max_step,
-         const py::object& max_steps, bool record_steps) {
+         const py::object& u, const py::object& signal, const py::iterable& events,
+         const py::object& max_step, const py::object& max_steps, bool record_steps) {
         const Arguments a =
             arguments(method, x0, t_span, dt, rtol, atol, t_eval, u, signal, py::none(), py::none(),
-                      py::tuple(), max_step, max_steps, record_steps);
-        return maybe_without_gil(a.input.calls_python(), [&] {
+                      events, max_step, max_steps, record_steps);
+        return maybe_without_gil(a.input.calls_python() || !a.request.events.empty(), [&] {
           return integrate_switched_model(model, a.request, a.input);
         });
       },
       py::arg("method"), py::arg("model"), py::arg("x0"), py::arg("t_span"), py::kw_only(),
       py::arg("dt") = py::none(), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
       py::arg("t_eval") = py::none(), py::arg("u") = py::none(), py::arg("signal") = py::none(),
-      py::arg("max_step") = py::none(), py::arg("max_steps") = py::none(),
-      py::arg("record_steps") = false,
+      py::arg("events") = py::tuple(), py::arg("max_step") = py::none(),
+      py::arg("max_steps") = py::none(), py::arg("record_steps") = false,
       "Integrate a StickSlipMassSpring exactly as a hybrid system (stick, slip, break away):\n"
-      "one smooth run per mode, switches located as events. Arguments as for integrate.");
+      "one smooth run per mode, switches located as events. Arguments as for integrate;\n"
+      "events record or stop the run (stop_after counts across the modes' pieces), and an\n"
+      "event with a reset raises ValueError.");
 }

@@ -2,8 +2,10 @@
 // integrate_switched from Python: the stick-slip models behind one type-erased switched
 // model (core/switched_model.hpp's contract through virtual calls), so that the hybrid
 // loop is compiled once per method and input law, not once per spring x dry friction law.
+#include <algorithm>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include <pybind11/eigen.h>
@@ -14,6 +16,7 @@
 #include "mass_spring_family.hpp"
 #include "method_list.hpp"
 #include "nldyn/integrators/switched_integration.hpp"
+#include "python_events.hpp"
 #include "switched_result.hpp"
 
 namespace nldyn::python {
@@ -126,8 +129,14 @@ struct RuntimeSignal {
 template <class Method, class System>
 SwitchedRunResult run_switched(const System& system, const RunRequest& request) {
   const State x0 = to_fixed<State>(request.x0, "x0");
-  const auto result =
-      integrate_switched(Method{}, system, x0, request.t0, request.t1, request.options);
+  auto run = [&](auto&&... events) {
+    return integrate_switched(Method{}, system, x0, request.t0, request.t1, request.options,
+                              events...);
+  };
+  const auto result = request.events.empty()
+                          ? run()
+                          : run(detail::make_event_set<State, false>(
+                                request.events, std::make_index_sequence<kMaxEvents>{}));
   SwitchedRunResult out;
   out.result = to_run_result(result);
   out.mode = result.mode;
@@ -142,10 +151,16 @@ SwitchedRunResult run_switched(const System& system, const RunRequest& request) 
 
 SwitchedRunResult integrate_switched_model(const BoundModel<StickSlipMassSpringHolder>& bound,
                                            const RunRequest& request, const InputSpec& input) {
-  if (!request.events.empty()) {
+  if (request.events.size() > kMaxEvents) {
     throw std::invalid_argument(
-        "nldyn.integrate_switched: events are not supported from Python yet; stop on the "
-        "result's switches instead");
+        "nldyn.integrate_switched: " + std::to_string(request.events.size()) +
+        " events given; at most " + std::to_string(kMaxEvents) + " are supported");
+  }
+  if (std::any_of(request.events.begin(), request.events.end(),
+                  [](const EventSpec& e) { return bool(e.reset); })) {
+    throw std::invalid_argument(
+        "nldyn.integrate_switched: an event with a reset is not supported (a reset would change "
+        "the state under a fixed friction mode); events record or stop the run");
   }
   if (input.kind == InputSpec::Kind::feedback) {
     throw std::invalid_argument(

@@ -55,6 +55,15 @@ using PythonEvent = Event<PythonEventFunction<State>>;
 template <class State>
 using PythonResetEvent = Event<PythonEventFunction<State>, PythonResetCallback<State>>;
 
+/// Throws std::invalid_argument naming `function` when more than kMaxEvents events are given.
+inline void require_event_count(const std::vector<EventSpec>& specs, const char* function) {
+  if (specs.size() > kMaxEvents) {
+    throw std::invalid_argument(std::string(function) + ": " + std::to_string(specs.size()) +
+                                " events given; at most " + std::to_string(kMaxEvents) +
+                                " are supported");
+  }
+}
+
 /// The events in kMaxEvents slots. With `Resets`, every slot is a reset event (the loop then
 /// ends the step at every located event and restarts from it, also for the events that keep
 /// x); without, the events are recorded or stop the run.

@@ -49,11 +49,7 @@ RunResult run_with(const SystemInterface<N>& interface, const RunRequest& reques
 
 template <int N, class Structure>
 RunResult run_integration(const SystemInterface<N>& system, const RunRequest& request) {
-  if (request.events.size() > kMaxEvents) {
-    throw std::invalid_argument("nldyn.integrate: " + std::to_string(request.events.size()) +
-                                " events given; at most " + std::to_string(kMaxEvents) +
-                                " are supported");
-  }
+  require_event_count(request.events, "nldyn.integrate");
   if (request.x0.size() != system.dimension()) {
     throw std::invalid_argument("nldyn.integrate: x0 has " + std::to_string(request.x0.size()) +
                                 " components; the system has " +

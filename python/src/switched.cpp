@@ -151,11 +151,7 @@ SwitchedRunResult run_switched(const System& system, const RunRequest& request) 
 
 SwitchedRunResult integrate_switched_model(const BoundModel<StickSlipMassSpringHolder>& bound,
                                            const RunRequest& request, const InputSpec& input) {
-  if (request.events.size() > kMaxEvents) {
-    throw std::invalid_argument(
-        "nldyn.integrate_switched: " + std::to_string(request.events.size()) +
-        " events given; at most " + std::to_string(kMaxEvents) + " are supported");
-  }
+  detail::require_event_count(request.events, "nldyn.integrate_switched");
   if (std::any_of(request.events.begin(), request.events.end(),
                   [](const EventSpec& e) { return bool(e.reset); })) {
     throw std::invalid_argument(

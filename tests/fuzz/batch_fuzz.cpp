@@ -115,29 +115,23 @@ bool same_matrix(const Matrix& a, const Matrix& b) {
   return true;
 }
 
-template <class Matrix>
-double worst_ulps(const Matrix& a, const Matrix& b) {
+// The worst ulps() of a against b; column c in ulps of at least column_scale(c) (P's columns:
+// parameter_term_scale), or of max(|b|, 1) without a scale.
+template <class Matrix, class Scale>
+double worst_ulps(const Matrix& a, const Matrix& b, const Scale& column_scale) {
   double worst = 0;
   for (Eigen::Index c = 0; c < a.cols(); ++c) {
     for (Eigen::Index r = 0; r < a.rows(); ++r) {
-      const double d = nldyn::test::ulps(a(r, c), b(r, c));
+      const double d = nldyn::test::ulps(a(r, c), b(r, c), column_scale(c));
       worst = d > worst || std::isnan(d) ? d : worst;
     }
   }
   return worst;
 }
 
-// worst_ulps of P, each column in ulps of its terms' scale (parameter_term_scale).
-template <class Matrix, class Scale>
-double worst_parameter_ulps(const Matrix& a, const Matrix& b, const Scale& scale) {
-  double worst = 0;
-  for (Eigen::Index c = 0; c < a.cols(); ++c) {
-    for (Eigen::Index r = 0; r < a.rows(); ++r) {
-      const double d = nldyn::test::ulps(a(r, c), b(r, c), scale(c));
-      worst = d > worst || std::isnan(d) ? d : worst;
-    }
-  }
-  return worst;
+template <class Matrix>
+double worst_ulps(const Matrix& a, const Matrix& b) {
+  return worst_ulps(a, b, [](Eigen::Index) { return 0.0; });
 }
 
 template <class Vector>
@@ -358,7 +352,7 @@ void compare_jacobians(const Batch<Model>& s, int i, const typename Model::State
       const auto& model = s.models[static_cast<std::size_t>(i)];
       const auto scale =
           nldyn::test::parameter_term_scale(model, x0, reference.x, s.u.get(i), call.dt);
-      distance = std::max(distance, worst_parameter_ulps(p, reference.P, scale));
+      distance = std::max(distance, worst_ulps(p, reference.P, scale));
     }
     NLDYN_FUZZ_CHECK(
         distance <= nldyn::test::kStepJacobianUlpBound,

@@ -27,11 +27,13 @@
 
 namespace nldyn::test {
 
-/// |a - b| in units of the spacing of doubles at max(|b|, 1): ulps for values of magnitude >=
-/// 1, ulps of 1 for smaller ones (where a few ulps of sin's result are absolute errors near
-/// 1e-16).
-inline double ulps(double a, double b) {
-  return std::abs(a - b) / (std::numeric_limits<double>::epsilon() * std::max(std::abs(b), 1.0));
+/// |a - b| in units of the spacing of doubles at max(|b|, 1, scale): ulps for values of
+/// magnitude >= 1, ulps of 1 for smaller ones (where a few ulps of sin's result are absolute
+/// errors near 1e-16), and ulps of `scale` for a result whose rounding is that of terms of
+/// that magnitude (parameter_term_scale).
+inline double ulps(double a, double b, double scale = 0) {
+  return std::abs(a - b) /
+         (std::numeric_limits<double>::epsilon() * std::max({std::abs(b), 1.0, scale}));
 }
 
 // The bound on the lane-against-scalar distance (ulps()) after 50 steps from random states:
@@ -57,13 +59,6 @@ inline constexpr double kOneStepUlpBound = 4;
 // P(:, c) a small difference of large terms (a cart-pole of I = 0.0068 gave 16.5 ulps of P for
 // 0.8 ulps of that scale).
 inline constexpr double kStepJacobianUlpBound = 16;
-
-/// |a - b| in units of the spacing of doubles at max(|b|, 1, scale): ulps() of a result whose
-/// rounding is that of terms of magnitude `scale`.
-inline double ulps(double a, double b, double scale) {
-  return std::abs(a - b) /
-         (std::numeric_limits<double>::epsilon() * std::max({std::abs(b), 1.0, scale}));
-}
 
 /// The magnitude of the terms the step's parameter sensitivity P = dx+/dp sums, column by
 /// column: the step's time times max |df/dp_c| at its start x0 and its end x1 (each stage adds

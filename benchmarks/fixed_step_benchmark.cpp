@@ -63,10 +63,13 @@ BENCHMARK(BM_Rk4CartPole_nldyn)->Unit(benchmark::kMillisecond);
 
 // The same runs as a closed loop steps them: one call per dt with the input chosen anew
 // each step (here the same zero input, so the trajectory is the one above): one integrate
-// call per dt, and the ClosedLoopStepper.
+// call per dt, and the ClosedLoopStepper. The state is a local of the loop, as in a user's
+// loop: Eigen's fixed-size vectors are passed by hidden reference, so a by-value parameter
+// assigned in the loop would stay in memory (BENCHMARKS.md, section 1).
 template <class Model>
 NLDYN_BENCH_NOINLINE typename Model::State per_dt_integrate(const Model& model,
-                                                            typename Model::State x) {
+                                                            const typename Model::State& x0) {
+  typename Model::State x = x0;
   nldyn::IntegrateOptions<double> options;
   options.dt = kFixedStep;
   const typename Model::Input u = Model::Input::Zero();
@@ -81,7 +84,8 @@ NLDYN_BENCH_NOINLINE typename Model::State per_dt_integrate(const Model& model,
 
 template <class Model>
 NLDYN_BENCH_NOINLINE typename Model::State stepping_object(const Model& model,
-                                                           typename Model::State x) {
+                                                           const typename Model::State& x0) {
+  typename Model::State x = x0;
   nldyn::ClosedLoopStepper<nldyn::RungeKutta4, Model> stepper(model, kFixedStep);
   const typename Model::Input u = Model::Input::Zero();
   for (std::int64_t k = 0; k < kFixedSteps; ++k) x = stepper.step(x, u).x;

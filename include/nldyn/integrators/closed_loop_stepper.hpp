@@ -61,7 +61,7 @@ class ClosedLoopStepper {
   const IntegrationStatistics& statistics() const { return statistics_; }
 
   /// x+ after one step of dt from x with u held.
-  StepOutcome<State> step(const State& x, const Input& u) {
+  NLDYN_ALWAYS_INLINE StepOutcome<State> step(const State& x, const Input& u) {
     system_.input_law().u = u;
     const System& system = system_;
     StepOutcome<State> outcome{x, IntegrationStatus::success};

@@ -23,6 +23,10 @@
 ///   (core/errors.hpp).
 /// - NLDYN_ALWAYS_INLINE on the models' f and the closed system (core/always_inline.hpp):
 ///   the model's f is inlined into every stage whatever else the unit instantiates.
+/// - NLDYN_ALWAYS_INLINE on ClosedLoopStepper::step: called out of line, the step returns its
+///   outcome through memory, written component by component, and the caller's copy of the
+///   state is one SIMD load of it (no store forwarding); inlined, the outcome stays in
+///   registers.
 
 #include <type_traits>
 

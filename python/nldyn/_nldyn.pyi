@@ -680,7 +680,7 @@ record_steps: record every accepted step in result.times / result.states.
 
 Returns an IntegrationResult; a numerical failure is a status (result.ok is False) with
 the last good point in result.t, result.x. Bad arguments raise ValueError."""
-def integrate_ensemble(method: str, models: object, x0: object, t_span: object, *, dt: object = None, rtol: object = None, atol: object = None, t_eval: object = None, u: object = None, max_step: object = None, max_steps: object = None, record_steps: bool = False, threads: int = 0) -> List[IntegrationResult]:
+def integrate_ensemble(method: str, models: object, x0: object, t_span: object, *, dt: object = None, rtol: object = None, atol: object = None, t_eval: object = None, u: object = None, signal: object = None, feedback: object = None, feedback_gain: object = None, events: Iterable = (), max_step: object = None, max_steps: object = None, record_steps: bool = False, threads: int = 0) -> List[IntegrationResult]:
     """Integrate many members of built-in models on C++ threads, without the GIL.
 
 method: as for integrate.
@@ -690,13 +690,18 @@ x0: one initial state for every member, or a 2-d array with one row per member.
 t_span: one (t0, t1) for every member, or a list with one (t0, t1) per member.
 u: a constant input or an nldyn.CosineSignal for every member, or a 2-d array with one row
     of constant inputs per member.
+signal, feedback, feedback_gain, events: as for integrate, the same for every member. These
+    Python callables run under the GIL, one call at a time, while the members' models run
+    in parallel; each gets the member's own t and x.
 dt, rtol, atol, t_eval, max_step, max_steps, record_steps: as for integrate, for every member.
 threads: the threads that run the members, the caller's included (0: the hardware's).
 
 Returns a list of IntegrationResult, member i's at index i: bit for bit what integrate
-returns for member i alone, whatever the thread count. A member that fails numerically has
-its status; the others go on. Python callables (F, signal, feedback, events) are not taken.
-Bad arguments raise ValueError; for a member's, the lowest-indexed such member is named."""
+returns for member i alone, whatever the thread count (given callables that depend on
+their arguments only). A member that fails numerically has its status; the others go on.
+A Python F(t, x) is not taken: it would hold the GIL for every evaluation. Bad arguments
+raise ValueError; for a member's, the lowest-indexed such member is named. An exception
+raised by a callable ends the ensemble with that exception."""
 def integrate_sensitivities(method: str, model: Model, x0: numpy.ndarray, t_span: Tuple[float, float], *, dt: object = None, rtol: object = None, atol: object = None, t_eval: object = None, u: object = None, max_step: object = None, max_steps: object = None, parameters: bool = False, error_control: bool = False) -> SensitivityResult:
     """Integrate a model under a constant input with its forward sensitivities.
 

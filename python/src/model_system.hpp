@@ -45,7 +45,9 @@ class ModelSystem final : public SystemInterface<Model::state_dim> {
   using Input = typename Model::Input;
   using Coordinates = typename Base::Coordinates;
 
-  ModelSystem(const Model& model, InputSpec spec) : model_(model), spec_(std::move(spec)) {
+  /// `spec` must outlive the system, which refers to it: copying its Python objects would
+  /// need the GIL, which integrate_ensemble's threads do not hold.
+  ModelSystem(const Model& model, const InputSpec& spec) : model_(model), spec_(spec) {
     if (spec_.kind == InputSpec::Kind::constant) {
       constant_ = spec_.value.size() == 0 ? Input::Zero().eval()
                                           : to_fixed<Input>(spec_.value, "the constant input u");
@@ -67,10 +69,14 @@ class ModelSystem final : public SystemInterface<Model::state_dim> {
         u.setConstant(spec_.cosine(t));
         return u;
       }
-      case InputSpec::Kind::signal:
+      case InputSpec::Kind::signal: {
+        const pybind11::gil_scoped_acquire gil;
         return input_from_python<Input>(spec_.function(t), "the signal u(t)");
-      case InputSpec::Kind::feedback:
+      }
+      case InputSpec::Kind::feedback: {
+        const pybind11::gil_scoped_acquire gil;
         return input_from_python<Input>(spec_.function(t, x), "the feedback u(t, x)");
+      }
     }
     return constant_;
   }
@@ -81,7 +87,10 @@ class ModelSystem final : public SystemInterface<Model::state_dim> {
     const Input u = input(t, x);
     if (spec_.kind == InputSpec::Kind::feedback) {
       using Gain = Eigen::Matrix<double, Model::input_dim, N>;
-      const auto gain = matrix_from_python<Gain>(spec_.gain(t, x), "the feedback gain du/dx(t, x)");
+      const Gain gain = [&] {
+        const pybind11::gil_scoped_acquire gil;
+        return matrix_from_python<Gain>(spec_.gain(t, x), "the feedback gain du/dx(t, x)");
+      }();
       const auto e = model_.f_and_jacobians(x, u);
       return e.jacobian_x + e.jacobian_u * gain;
     }
@@ -148,7 +157,7 @@ class ModelSystem final : public SystemInterface<Model::state_dim> {
 
  private:
   Model model_;
-  InputSpec spec_;
+  const InputSpec& spec_;
   Input constant_ = Input::Zero();
 };
 

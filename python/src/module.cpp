@@ -240,13 +240,18 @@ x0: one initial state for every member, or a 2-d array with one row per member.
 t_span: one (t0, t1) for every member, or a list with one (t0, t1) per member.
 u: a constant input or an nldyn.CosineSignal for every member, or a 2-d array with one row
     of constant inputs per member.
+signal, feedback, feedback_gain, events: as for integrate, the same for every member. These
+    Python callables run under the GIL, one call at a time, while the members' models run
+    in parallel; each gets the member's own t and x.
 dt, rtol, atol, t_eval, max_step, max_steps, record_steps: as for integrate, for every member.
 threads: the threads that run the members, the caller's included (0: the hardware's).
 
 Returns a list of IntegrationResult, member i's at index i: bit for bit what integrate
-returns for member i alone, whatever the thread count. A member that fails numerically has
-its status; the others go on. Python callables (F, signal, feedback, events) are not taken.
-Bad arguments raise ValueError; for a member's, the lowest-indexed such member is named.)doc";
+returns for member i alone, whatever the thread count (given callables that depend on
+their arguments only). A member that fails numerically has its status; the others go on.
+A Python F(t, x) is not taken: it would hold the GIL for every evaluation. Bad arguments
+raise ValueError; for a member's, the lowest-indexed such member is named. An exception
+raised by a callable ends the ensemble with that exception.)doc";
 
 // The per-member values of an ensemble argument: `value` repeated, or its rows.
 struct PerMember {
@@ -309,13 +314,12 @@ PerMember spans_of(const py::object& t_span) {
   return out;
 }
 
-std::vector<RunResult> integrate_ensemble(const std::string& method, const py::object& models,
-                                          const py::object& x0, const py::object& t_span,
-                                          const py::object& dt, const py::object& rtol,
-                                          const py::object& atol, const py::object& t_eval,
-                                          const py::object& u, const py::object& max_step,
-                                          const py::object& max_steps, bool record_steps,
-                                          int threads) {
+std::vector<RunResult> integrate_ensemble(
+    const std::string& method, const py::object& models, const py::object& x0,
+    const py::object& t_span, const py::object& dt, const py::object& rtol, const py::object& atol,
+    const py::object& t_eval, const py::object& u, const py::object& signal,
+    const py::object& feedback, const py::object& feedback_gain, const py::iterable& events,
+    const py::object& max_step, const py::object& max_steps, bool record_steps, int threads) {
   const PerMember model_items = models_of(models);
   const PerMember x0_items = rows_of(x0);
   const PerMember span_items = spans_of(t_span);
@@ -342,6 +346,7 @@ std::vector<RunResult> integrate_ensemble(const std::string& method, const py::o
   auto item = [](const PerMember& arg, std::size_t i) -> const py::object& {
     return arg.per_member ? arg.items[i] : arg.items.front();
   };
+  const py::tuple shared_events(events);  // read once: every member gets the same events
   std::vector<const AnyModel*> member_models(members);
   std::vector<Arguments> member_arguments;
   member_arguments.reserve(members);
@@ -349,8 +354,8 @@ std::vector<RunResult> integrate_ensemble(const std::string& method, const py::o
     member_models[i] = &item(model_items, i).cast<const AnyModel&>();
     member_arguments.push_back(arguments(method, item(x0_items, i).cast<Eigen::VectorXd>(),
                                          item(span_items, i).cast<std::pair<double, double>>(), dt,
-                                         rtol, atol, t_eval, item(u_items, i), py::none(),
-                                         py::none(), py::none(), py::tuple(), max_step, max_steps,
+                                         rtol, atol, t_eval, item(u_items, i), signal, feedback,
+                                         feedback_gain, shared_events, max_step, max_steps,
                                          record_steps));
   }
   std::vector<RunResult> results(members);
@@ -609,9 +614,10 @@ PYBIND11_MODULE(_nldyn, m) {
   m.def("integrate_ensemble", &integrate_ensemble, py::arg("method"), py::arg("models"),
         py::arg("x0"), py::arg("t_span"), py::kw_only(), py::arg("dt") = py::none(),
         py::arg("rtol") = py::none(), py::arg("atol") = py::none(), py::arg("t_eval") = py::none(),
-        py::arg("u") = py::none(), py::arg("max_step") = py::none(),
-        py::arg("max_steps") = py::none(), py::arg("record_steps") = false, py::arg("threads") = 0,
-        kIntegrateEnsembleDoc);
+        py::arg("u") = py::none(), py::arg("signal") = py::none(), py::arg("feedback") = py::none(),
+        py::arg("feedback_gain") = py::none(), py::arg("events") = py::tuple(),
+        py::arg("max_step") = py::none(), py::arg("max_steps") = py::none(),
+        py::arg("record_steps") = false, py::arg("threads") = 0, kIntegrateEnsembleDoc);
   bind_sensitivity_result(m);
   m.def("integrate_sensitivities", &integrate_sensitivities, py::arg("method"), py::arg("model"),
         py::arg("x0"), py::arg("t_span"), py::kw_only(), py::arg("dt") = py::none(),

@@ -21,11 +21,13 @@
 namespace nldyn::python::detail {
 
 /// g(t, x) of a Python event; an empty slot is the constant 1, which never crosses zero.
+/// The Python calls take the GIL: integrate_ensemble runs its members on threads without it.
 template <class State>
 struct PythonEventFunction {
   const pybind11::object* g = nullptr;
   double operator()(double t, const State& x) const {
     if (g == nullptr) return 1.0;
+    const pybind11::gil_scoped_acquire gil;
     return pybind11::cast<double>((*g)(t, x));
   }
 };
@@ -37,6 +39,7 @@ struct PythonResetCallback {
   const pybind11::object* reset = nullptr;
   bool operator()(double t, State& x) const {
     if (reset == nullptr || !*reset) return true;
+    const pybind11::gil_scoped_acquire gil;
     const pybind11::object value = (*reset)(t, x);
     if (value.is_none()) return false;
     const auto array = pybind11::array_t<double, pybind11::array::forcecast>::ensure(value);

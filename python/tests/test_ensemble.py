@@ -1,6 +1,9 @@
 # SPDX-License-Identifier: MIT
 """integrate_ensemble: every member, on any number of C++ threads, is bit for bit the single
-integrate of that member; failures stay with their member; bad arguments raise ValueError."""
+integrate of that member, Python events and inputs included; failures stay with their member;
+bad arguments raise ValueError and a callable's exception ends the ensemble."""
+import math
+
 import numpy as np
 import pytest
 
@@ -10,6 +13,8 @@ import nldyn
 def assert_same_run(member, single):
     assert member.status == single.status
     assert member.t == single.t
+    assert [(e.index, e.t, tuple(e.x), e.rising) for e in member.events] == \
+        [(e.index, e.t, tuple(e.x), e.rising) for e in single.events]
     np.testing.assert_array_equal(member.x, single.x)
     np.testing.assert_array_equal(member.times, single.times)
     np.testing.assert_array_equal(member.states, single.states)
@@ -55,6 +60,90 @@ def test_shared_model_and_span_with_per_member_states_and_a_cosine_input():
                                                 rtol=1e-10, atol=1e-10, record_steps=True))
     # Different members, different runs (the states are not one member's repeated).
     assert len({tuple(r.x) for r in results}) == 17
+
+
+@pytest.mark.parametrize("threads", [1, 2, 3])
+def test_python_events_with_resets_and_terminal_events_per_member(threads):
+    # y'' = -k y released at rest from y0: y = y0 cos(w t) falls through 0 at pi / (2 w) for
+    # every amplitude. A wall there reverses and halves the speed; the speed's falling zeros
+    # (the maxima of y) are recorded; a terminal event stops the run at the second impact.
+    k, e = 4.0, 0.5
+    w = math.sqrt(k)
+    model = nldyn.Duffing(mass=1.0, damping=0.0, stiffness=k, nonlinearity=0.0)
+    x0 = np.column_stack([np.linspace(0.5, 2.0, 7), np.zeros(7)])
+    wall = nldyn.Event(lambda t, x: x[0], nldyn.EventDirection.falling,
+                       reset=lambda t, x: np.array([x[0], -e * x[1]]))
+    peaks = nldyn.record_event(lambda t, x: x[1], nldyn.EventDirection.falling)
+    second_impact = nldyn.terminal_event(lambda t, x: x[0], nldyn.EventDirection.falling,
+                                         occurrences=2)
+    events = [wall, peaks, second_impact]
+    options = dict(rtol=1e-12, atol=1e-13)
+    results = nldyn.integrate_ensemble("DormandPrince853", model, x0, (0.0, 10.0),
+                                       events=events, threads=threads, **options)
+    impact = math.pi / (2 * w)
+    for i, result in enumerate(results):
+        assert_same_run(result, nldyn.integrate("DormandPrince853", model, x0[i], (0.0, 10.0),
+                                                events=events, **options))
+        # Against the closed form: impacts at pi/(2w) and 3 pi/(2w), the peak between them
+        # at pi/w with height e y0.
+        assert result.status == nldyn.IntegrationStatus.stopped_by_event
+        assert result.t == pytest.approx(3 * impact, abs=1e-10)
+        peak = [r for r in result.events if r.index == 1]
+        assert len(peak) == 1
+        assert peak[0].t == pytest.approx(2 * impact, abs=1e-10)
+        assert peak[0].x[0] == pytest.approx(e * x0[i, 0], rel=1e-10)
+
+
+def test_python_feedback_and_signal_are_the_single_runs_on_two_threads():
+    # The same Python law closes every member: u = -K x with its exact gain (Rodas4), and a
+    # signal u(t) = 0.3 sin t (RK4).
+    K = np.array([[2.0, 1.5]])
+    models = [nldyn.Pendulum(a=a, b=0.0) for a in (0.5, 1.0, 1.5, 2.0, 2.5)]
+    x0 = [[0.5, 0.0], [1.0, 0.2], [-0.8, 0.1], [2.0, -0.5], [0.1, 0.0]]
+    law = lambda t, x: float(-K @ x)  # noqa: E731
+    gain = lambda t, x: -K  # noqa: E731
+    closed = nldyn.integrate_ensemble("Rodas4", models, x0, (0.0, 5.0), rtol=1e-8, atol=1e-10,
+                                      feedback=law, feedback_gain=gain, threads=2)
+    driven = nldyn.integrate_ensemble("RungeKutta4", models, x0, (0.0, 5.0), dt=0.01,
+                                      signal=lambda t: 0.3 * math.sin(t), threads=2)
+    for i in range(len(models)):
+        single = nldyn.integrate("Rodas4", models[i], x0[i], (0.0, 5.0), rtol=1e-8, atol=1e-10,
+                                 feedback=law, feedback_gain=gain)
+        assert_same_run(closed[i], single)
+        assert closed[i].statistics.finite_difference_jacobians == 0
+        assert_same_run(driven[i], nldyn.integrate("RungeKutta4", models[i], x0[i], (0.0, 5.0),
+                                                   dt=0.01, signal=lambda t: 0.3 * math.sin(t)))
+    # The frictionless pendulum keeps its energy; only the feedback's damping (1.5 theta')
+    # brings every member to a tenth of its initial size by t = 5.
+    for i, result in enumerate(closed):
+        assert np.max(np.abs(result.x)) < 0.1 * np.max(np.abs(x0[i]))
+
+
+def test_events_given_as_a_generator_reach_every_member():
+    x0 = np.column_stack([np.linspace(0.5, 1.5, 4), np.zeros(4)])
+    results = nldyn.integrate_ensemble(
+        "DormandPrince54", nldyn.Pendulum(b=0.0), x0, (0.0, 10.0), rtol=1e-10, atol=1e-12,
+        events=(g for g in [lambda t, x: x[0]]), threads=2)
+    assert all(len(r.events) >= 3 for r in results)
+
+
+def test_a_callables_exception_ends_the_ensemble_with_that_exception():
+    x0 = np.zeros((6, 2))
+    for threads in (1, 2):
+        with pytest.raises(KeyError):
+            nldyn.integrate_ensemble("RungeKutta4", nldyn.Pendulum(), x0, (0.0, 1.0), dt=0.1,
+                                     feedback=lambda t, x: {}["missing"], threads=threads)
+
+        def failing(t, x):
+            if t > 0.5:
+                raise ZeroDivisionError("from an event")
+            return x[0] - 1.0
+        with pytest.raises(ZeroDivisionError, match="from an event"):
+            nldyn.integrate_ensemble("DormandPrince54", nldyn.Pendulum(), x0, (0.0, 1.0),
+                                     events=[failing], threads=threads)
+    with pytest.raises(ValueError, match="member 0: .*at most 4"):
+        nldyn.integrate_ensemble("DormandPrince54", nldyn.Pendulum(), x0, (0.0, 1.0),
+                                 events=[lambda t, x: x[0]] * 5)
 
 
 def test_a_member_that_fails_numerically_keeps_its_status_and_the_others_go_on():

@@ -373,3 +373,54 @@ TEST_CASE("Events: stop after n occurrences, and backward in time", "[integrator
   REQUIRE(back.events.size() == 1);
   CHECK_THAT(back.events[0].t, WithinAbs(-kPi / 2, 1e-8));
 }
+
+TEST_CASE("Events: events that cross at the same instant as a reset are all handled",
+          "[integrators][events]") {
+  // The bouncing ball of the closed-form test, with two more events on the same height g = y:
+  // a recording one and one that stops the run at the third impact. Before this case, the
+  // reset ended the step at the first of the tied events and the others were never seen.
+  const double g = 9.81;
+  const double e = 0.8;
+  const double h0 = 2.0;
+  auto ball = [g](double, const Vector2& x) { return Vector2(x(1), -g); };
+  auto height = [](double, const Vector2& x) { return x(0); };
+  auto bounce = [e](double, Vector2& x) { x(1) = -e * x(1); };
+  const double t1 = std::sqrt(2 * h0 / g);
+  const double third_impact = t1 + 2 * e * t1 + 2 * e * e * t1;
+  const double v1 = -g * t1;  // the speed at the first impact, before the bounce
+
+  SECTION("recorded and terminal events beside the reset") {
+    const auto result = nldyn::integrate(
+        nldyn::DormandPrince54{}, ball, Vector2(h0, 0), 0.0, 10.0, tolerance(1e-12),
+        nldyn::events(nldyn::reset_event(height, nldyn::EventDirection::falling, bounce),
+                      nldyn::record_event(height, nldyn::EventDirection::falling),
+                      nldyn::terminal_event(height, nldyn::EventDirection::falling, 3)));
+    CHECK(result.status == nldyn::IntegrationStatus::stopped_by_event);
+    CHECK_THAT(result.t, WithinAbs(third_impact, 1e-9));
+    // Three impacts, each recorded by all three events in index order at one time; the run
+    // stops at the third with the state before the bounce (v < 0).
+    REQUIRE(result.events.size() == 9);
+    for (std::size_t n = 0; n < 9; ++n) {
+      CHECK(result.events[n].index == n % 3);
+      CHECK(result.events[n].t == result.events[n - n % 3].t);
+      CHECK(!result.events[n].rising);
+    }
+    CHECK_THAT(result.events[0].x(1), WithinRel(v1, 1e-9));
+    CHECK(result.x(1) < 0);
+    CHECK_THAT(result.x(1), WithinRel(e * e * v1, 1e-8));
+  }
+  SECTION("two resets at one instant act in index order") {
+    // The second reset halves what the first left: v -> -e v / 2 at each impact, so the
+    // flights, 2 |v| / g, are e t1 and then e^2 t1 / 2: the third impact at t1 (1 + e + e^2 / 2)
+    // (with only the first reset it would be at t1 (1 + 2 e + 2 e^2)).
+    const auto result = nldyn::integrate(
+        nldyn::DormandPrince54{}, ball, Vector2(h0, 0), 0.0, 10.0, tolerance(1e-12),
+        nldyn::events(nldyn::reset_event(height, nldyn::EventDirection::falling, bounce),
+                      nldyn::reset_event(height, nldyn::EventDirection::falling,
+                                         [](double, Vector2& x) { x(1) *= 0.5; }),
+                      nldyn::terminal_event(height, nldyn::EventDirection::falling, 3)));
+    CHECK(result.status == nldyn::IntegrationStatus::stopped_by_event);
+    CHECK_THAT(result.t, WithinAbs(t1 * (1 + e + e * e / 2), 1e-9));
+    CHECK(result.events.size() == 9);
+  }
+}

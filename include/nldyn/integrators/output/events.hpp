@@ -27,6 +27,9 @@
 ///   - several crossings in one step are handled in time order; a terminal event or a
 ///     reset ends the step at its time, and later crossings in that step are not reported
 ///     (after a reset, they are found again if they still occur);
+///   - events that cross at the same instant are handled together: each is recorded (in
+///     index order), then the run stops if one of them reached its stop_after, and otherwise
+///     their resets act in index order, each on the state the previous one left;
 ///   - a crossing exactly at the final time is reported.
 /// Actions: record only; stop (`terminal_event`, optionally after n occurrences); or call
 /// back with (t, x) to change the state, or a mode the system reads, and continue (a

@@ -134,7 +134,8 @@ class EventLocator {
       }
     });
 
-    // Handle the crossings in time order (count is small: selection by repeated minimum).
+    // Handle the crossings in time order (count is small: selection by repeated minimum),
+    // the events that cross at the same instant together (act_at_instant).
     std::array<bool, count> handled{};
     for (std::size_t round = 0; round < count; ++round) {
       std::size_t first = count;
@@ -143,23 +144,22 @@ class EventLocator {
           first = i;
       }
       if (first == count) break;
-      handled[first] = true;
-      EventOutcome<State> outcome;
       if (!all_finite(where[first])) {
+        EventOutcome<State> outcome;
         outcome.kind = EventOutcome<State>::Kind::non_finite_crossing;
         outcome.t = when[first];
         outcome.x = x_end;  // not used: the run ends at the step's start
         outcome.before = x_end;
         return outcome;
       }
-      bool ended = false;
-      static_for<0, static_cast<int>(count)>([&](auto index) {
-        constexpr std::size_t i = decltype(index)::value;
-        if (i != first) return;
-        ended = act<i>(when[i], where[i], previous_[i] < Scalar(0), records, outcome);
-      });
-      if (ended) {
-        if (outcome.kind == EventOutcome<State>::Kind::reset) restart(first, outcome.t, outcome.x);
+      std::array<bool, count> now{};
+      for (std::size_t i = 0; i < count; ++i) {
+        now[i] = crossed[i] && !handled[i] && when[i] == when[first];
+        handled[i] = handled[i] || now[i];
+      }
+      EventOutcome<State> outcome = act_at_instant(now, when[first], where[first], records);
+      if (outcome.kind != EventOutcome<State>::Kind::none) {
+        if (outcome.kind == EventOutcome<State>::Kind::reset) restart(now, outcome.t, outcome.x);
         return outcome;
       }
     }
@@ -182,7 +182,9 @@ class EventLocator {
       const bool rising = previous_[i] < Scalar(0);
       if (direction == EventDirection::rising && !rising) return;
       if (direction == EventDirection::falling && rising) return;
-      act<i>(pending_time_[i], pending_state_[i], rising, records, outcome);
+      std::array<bool, count> now{};
+      now[i] = true;
+      outcome = act_at_instant(now, pending_time_[i], pending_state_[i], records);
       // The occurrence dates from when g reached zero, which may precede events recorded
       // since: it goes where its time puts it, so that the records stay in time order.
       const auto later =
@@ -218,48 +220,68 @@ class EventLocator {
 
   bool earlier(const Scalar& a, const Scalar& b) const { return forward_ ? a < b : a > b; }
 
-  // Records event I at (t, x) and applies its action; true when the step ends here.
+  // Records event I at (t, x); true when this occurrence is the one it stops the run at.
   template <std::size_t I>
-  bool act(const Scalar& t, const State& x, bool rising, std::vector<EventRecord<State>>& records,
-           EventOutcome<State>& outcome) {
-    auto& event = std::get<I>(events_.events);
+  bool record(const Scalar& t, const State& x, bool rising,
+              std::vector<EventRecord<State>>& records) {
+    const auto& event = std::get<I>(events_.events);
     records.push_back(EventRecord<State>{I, t, x, rising});
     ++occurrences_[I];
+    return event.stop_after > 0 && occurrences_[I] >= event.stop_after;
+  }
+
+  // The events marked in `now` cross at (t, x): each is recorded, in index order; then the
+  // run stops there if one of them reached its stop_after, and otherwise their resets act on
+  // the state in index order, each on the state the one before left. Handling them at once
+  // keeps an event from being lost when another one, crossing at the same instant, ends
+  // the step (RELIABILITY.md 28).
+  EventOutcome<State> act_at_instant(const std::array<bool, count>& now, const Scalar& t,
+                                     const State& x, std::vector<EventRecord<State>>& records) {
+    EventOutcome<State> outcome;
     outcome.t = t;
     outcome.x = x;
     outcome.before = x;
-    if (event.stop_after > 0 && occurrences_[I] >= event.stop_after) {
+    bool stops = false;
+    static_for<0, static_cast<int>(count)>([&](auto index) {
+      constexpr std::size_t i = decltype(index)::value;
+      if (now[i] && record<i>(t, x, previous_[i] < Scalar(0), records)) stops = true;
+    });
+    if (stops) {
       outcome.kind = EventOutcome<State>::Kind::stop;
-      return true;
+      return outcome;
     }
-    if constexpr (std::decay_t<decltype(event)>::resets) {
-      using Result = decltype(event.callback(t, outcome.x));
-      bool keep_going = true;
-      if constexpr (std::is_same_v<Result, void>) {
-        event.callback(t, outcome.x);
-      } else {
-        keep_going = static_cast<bool>(event.callback(t, outcome.x));
+    static_for<0, static_cast<int>(count)>([&](auto index) {
+      constexpr std::size_t i = decltype(index)::value;
+      auto& event = std::get<i>(events_.events);
+      if constexpr (std::decay_t<decltype(event)>::resets) {
+        if (!now[i] || outcome.kind == EventOutcome<State>::Kind::stop) return;
+        using Result = decltype(event.callback(t, outcome.x));
+        bool keep_going = true;
+        if constexpr (std::is_same_v<Result, void>) {
+          event.callback(t, outcome.x);
+        } else {
+          keep_going = static_cast<bool>(event.callback(t, outcome.x));
+        }
+        outcome.kind =
+            keep_going ? EventOutcome<State>::Kind::reset : EventOutcome<State>::Kind::stop;
       }
-      outcome.kind =
-          keep_going ? EventOutcome<State>::Kind::reset : EventOutcome<State>::Kind::stop;
-      if (!all_finite(outcome.x)) {
-        // Never continue from, or end at, a state with NaN or inf: the run ends at the event
-        // with the state before the reset.
-        outcome.x = x;
-        outcome.kind = EventOutcome<State>::Kind::non_finite;
-      }
-      return true;
+    });
+    if (outcome.kind != EventOutcome<State>::Kind::none && !all_finite(outcome.x)) {
+      // Never continue from, or end at, a state with NaN or inf: the run ends at the event
+      // with the state before the reset.
+      outcome.x = x;
+      outcome.kind = EventOutcome<State>::Kind::non_finite;
     }
-    return false;
+    return outcome;
   }
 
-  // After a reset at event `source`, g is re-evaluated at the new state; the source event
-  // starts "at zero" so that it cannot re-trigger before leaving zero.
-  void restart(std::size_t source, const Scalar& t, const State& x) {
+  // After a reset by the events marked in `sources`, g is re-evaluated at the new state;
+  // those events start "at zero" so that they cannot re-trigger before leaving zero.
+  void restart(const std::array<bool, count>& sources, const Scalar& t, const State& x) {
     pending_.fill(false);
     static_for<0, static_cast<int>(count)>([&](auto index) {
       constexpr std::size_t i = decltype(index)::value;
-      previous_[i] = i == source ? Scalar(0) : evaluate<i>(t, x);
+      previous_[i] = sources[i] ? Scalar(0) : evaluate<i>(t, x);
     });
   }
 

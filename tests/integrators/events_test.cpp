@@ -424,3 +424,22 @@ TEST_CASE("Events: events that cross at the same instant as a reset are all hand
     CHECK(result.events.size() == 9);
   }
 }
+
+TEST_CASE("Events: events tied at the final time are all reported", "[integrators][events]") {
+  // g = t - 2 reaches zero exactly at t1 = 2 (the RK4 grid lands on it), where the run ends:
+  // the terminal event comes first in index order and the recording one after it is still
+  // recorded, at the same time. Before, the stop left the second unreported.
+  auto decay = [](double, const Vector1& x) -> Vector1 { return -x; };
+  auto at_two = [](double t, const Vector1&) { return t - 2.0; };
+  nldyn::IntegrateOptions<double> options;
+  options.dt = 0.25;
+  const auto result = nldyn::integrate(
+      nldyn::RungeKutta4{}, decay, Vector1::Constant(1.0).eval(), 0.0, 2.0, options,
+      nldyn::events(nldyn::terminal_event(at_two), nldyn::record_event(at_two)));
+  CHECK(result.status == nldyn::IntegrationStatus::stopped_by_event);
+  REQUIRE(result.events.size() == 2);
+  CHECK(result.events[0].index == 0);
+  CHECK(result.events[1].index == 1);
+  CHECK(result.events[0].t == 2.0);
+  CHECK(result.events[1].t == 2.0);
+}

@@ -173,28 +173,42 @@ class EventLocator {
   /// At the end of the integration, an event still pending at zero (g reached zero exactly
   /// at or before t1 and stayed there) counts as an occurrence, at the time g reached zero.
   EventOutcome<State> finish(std::vector<EventRecord<State>>& records) {
-    EventOutcome<State> outcome;
+    std::array<bool, count> due{};
     static_for<0, static_cast<int>(count)>([&](auto index) {
       constexpr std::size_t i = decltype(index)::value;
-      if (!pending_[i] || outcome.kind != EventOutcome<State>::Kind::none) return;
+      if (!pending_[i]) return;
       pending_[i] = false;
       const auto direction = std::get<i>(events_.events).direction;
       const bool rising = previous_[i] < Scalar(0);
-      if (direction == EventDirection::rising && !rising) return;
-      if (direction == EventDirection::falling && rising) return;
+      due[i] = !(direction == EventDirection::rising && !rising) &&
+               !(direction == EventDirection::falling && rising);
+    });
+    // In time order, the events of one instant together, as in process().
+    for (;;) {
+      std::size_t first = count;
+      for (std::size_t i = 0; i < count; ++i) {
+        if (due[i] && (first == count || earlier(pending_time_[i], pending_time_[first])))
+          first = i;
+      }
+      if (first == count) return {};
       std::array<bool, count> now{};
-      now[i] = true;
-      outcome = act_at_instant(now, pending_time_[i], pending_state_[i], records);
-      // The occurrence dates from when g reached zero, which may precede events recorded
-      // since: it goes where its time puts it, so that the records stay in time order.
+      for (std::size_t i = 0; i < count; ++i) {
+        now[i] = due[i] && pending_time_[i] == pending_time_[first];
+        due[i] = due[i] && !now[i];
+      }
+      const auto recorded = static_cast<std::ptrdiff_t>(records.size());
+      const EventOutcome<State> outcome =
+          act_at_instant(now, pending_time_[first], pending_state_[first], records);
+      // These occurrences date from when g reached zero, which may precede events recorded
+      // since: they go where their time puts them, so that the records stay in time order.
       const auto later =
-          std::upper_bound(records.begin(), records.end() - 1, records.back().t,
+          std::upper_bound(records.begin(), records.begin() + recorded, pending_time_[first],
                            [this](const Scalar& t, const EventRecord<State>& record) {
                              return earlier(t, record.t);
                            });
-      std::rotate(later, records.end() - 1, records.end());
-    });
-    return outcome;
+      std::rotate(later, records.begin() + recorded, records.end());
+      if (outcome.kind != EventOutcome<State>::Kind::none) return outcome;
+    }
   }
 
  private:

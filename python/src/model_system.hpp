@@ -11,7 +11,6 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <utility>
 
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
